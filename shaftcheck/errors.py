@@ -1,0 +1,123 @@
+"""Exception types shared by every stage.
+
+The command line maps them to exit codes (DESIGN §1): ``SpecError`` -> 2 (bad input),
+``AnalysisError`` and its subclasses -> 3 (analysis failed). Lower stages raise them; only the CLI
+turns them into exit codes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class Issue:
+    """One problem found in an input file.
+
+    ``path`` is the dotted field path (``line.3.shaft.d``); ``line`` and ``col`` are 1-based and refer
+    to ``file``; ``severity`` is 'error' or 'warning'.
+    """
+
+    file: str
+    line: int
+    col: int
+    path: str
+    message: str
+    severity: str = "error"
+
+    def format(self) -> str:
+        """``FILE:LINE:COL: path: message`` (warnings are prefixed with 'warning: ')."""
+        prefix = "warning: " if self.severity == "warning" else ""
+        where = self.path or "<document>"
+        return f"{self.file}:{self.line}:{self.col}: {prefix}{where}: {self.message}"
+
+    def to_dict(self) -> dict[str, object]:
+        return {
+            "file": self.file,
+            "line": self.line,
+            "col": self.col,
+            "path": self.path,
+            "message": self.message,
+            "severity": self.severity,
+        }
+
+
+class ShaftcheckError(Exception):
+    """Base class of every error shaftcheck raises on purpose."""
+
+
+class SpecError(ShaftcheckError):
+    """The input specification is invalid. Carries every issue found, not only the first."""
+
+    def __init__(self, issues: list[Issue]):
+        self.issues = [i for i in issues if i.severity == "error"]
+        self.warnings = [i for i in issues if i.severity != "error"]
+        super().__init__("\n".join(i.format() for i in self.issues) or "invalid specification")
+
+
+class RulesError(ShaftcheckError):
+    """A rule table is missing, malformed, or a formula was called outside its domain."""
+
+
+class ModelError(ShaftcheckError):
+    """The mass-elastic model cannot be built (for example a massless node that cannot be condensed)."""
+
+
+@dataclass
+class PointInfo:
+    """Where in the analysis grid something happened; every field optional."""
+
+    case: int | None = None
+    speed_rpm: float | None = None
+    phase_deg: float | None = None
+    beta0_deg: float | None = None
+    time_s: float | None = None
+    step: int | None = None
+    extra: dict[str, object] = field(default_factory=dict)
+
+    def describe(self) -> str:
+        parts = []
+        if self.case is not None:
+            parts.append(f"case {self.case}")
+        if self.speed_rpm is not None:
+            parts.append(f"speed {self.speed_rpm:.6g} rpm")
+        if self.phase_deg is not None:
+            parts.append(f"phase {self.phase_deg:.6g} deg")
+        if self.beta0_deg is not None:
+            parts.append(f"beta0 {self.beta0_deg:.6g} deg")
+        if self.time_s is not None:
+            parts.append(f"t = {self.time_s:.6g} s")
+        if self.step is not None:
+            parts.append(f"step {self.step}")
+        parts.extend(f"{k} {v}" for k, v in self.extra.items())
+        return ", ".join(parts)
+
+
+class AnalysisError(ShaftcheckError):
+    """A numerical analysis failed. ``where`` names the grid point, time and step."""
+
+    kind = "analysis failed"
+
+    def __init__(self, message: str, where: PointInfo | None = None):
+        self.where = where or PointInfo()
+        self.detail = message
+        loc = self.where.describe()
+        super().__init__(f"{self.kind}: {message}" + (f" [{loc}]" if loc else ""))
+
+
+class ConvergenceError(AnalysisError):
+    """Newton or the torsion–inclination coupling iteration did not converge."""
+
+    kind = "not converged"
+
+
+class StallError(AnalysisError):
+    """The propeller or prime mover stalled or reversed during the ice sequence."""
+
+    kind = "propulsion stalled"
+
+
+class InclinationRangeError(AnalysisError):
+    """A joint inclination left its valid range (0 < |beta| < 45 deg)."""
+
+    kind = "inclination out of range"

@@ -1,0 +1,201 @@
+"""The mass-elastic model of a shaft line: rigid bodies, springs, kinematic links (gears, Cardan joints).
+
+Conventions (fixed here and in docs/theory.md):
+
+* Every rotating part is a *body* with an angle and an inertia. A body's angle is either an
+  independent coordinate or follows another body kinematically: through a gear stage
+  (theta_out = theta_in / ratio, both taken positive in their own sense of rotation) or through a
+  Cardan joint (theta_out = F(theta_in + psi, cos beta) - psi, :mod:`shaftcheck.model.joints`).
+* ``theta = 0`` of a joint's input yoke is the position in which that yoke lies in the plane of the
+  two shafts. ``psi`` is the angle of the joint's input yoke relative to that reference: 0 for a
+  single joint or the first joint of a pair; for the second joint of a pair psi = 90 deg minus the
+  angle between the two yokes on the intermediate shaft (in phase: psi = 90 deg; crossed: psi = 0).
+* beta > 0. A joint whose inclination is ``dynamic`` adds one coordinate beta (in-plane tilt of the
+  driven shaft about the normal to the shafts' plane); otherwise beta is held at its design value
+  (which the scan may override).
+* Generalized coordinates q = [independent body angles in line order..., beta of each dynamic joint
+  in line order]. Angles are unwrapped [rad]; all quantities are SI.
+* Springs connect two bodies a (prime-mover side) and b (propeller side). The transmitted torque is
+  T = k (theta_a - theta_b) + c (omega_a - omega_b), positive when the prime mover drives the propeller.
+
+Stage: model. It knows no YAML and no rules; ``build_model`` (assemble.py) creates it from a Spec.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from typing import Literal
+
+import numpy as np
+
+BodyKind = Literal["independent", "gear", "cardan"]
+
+
+@dataclass(frozen=True)
+class Body:
+    """A rigid rotating part (lumped inertia). ``J`` includes every inertia lumped onto it."""
+
+    name: str
+    J: float  # kg*m^2
+    c_abs: float = 0.0  # absolute (to ground) damping, N*m*s/rad
+    kind: BodyKind = "independent"
+    source: int = -1  # gear/cardan: index of the body it follows
+    ratio: float = 1.0  # gear: input speed / output speed
+    joint: int = -1  # cardan: index into ShaftLine.joints
+    elements: tuple[str, ...] = ()  # spec element names lumped here (for tables and plots)
+
+
+@dataclass(frozen=True)
+class Spring:
+    """Torsional spring-damper between bodies ``a`` (prime-mover side) and ``b`` (propeller side).
+
+    Transmitted torque T = k (theta_a - theta_b) + c (omega_a - omega_b): positive when the prime
+    mover drives the propeller.
+    """
+
+    name: str
+    kind: Literal["shaft", "coupling", "clutch", "condensed"]
+    a: int
+    b: int
+    k: float  # N*m/rad
+    c: float = 0.0  # N*m*s/rad (relative)
+    # data for the rule checks (None where not applicable); all SI
+    d: float | None = None
+    d_i: float = 0.0
+    uts: float | None = None
+    yield_strength: float | None = None
+    section: str = "other"
+    ck: float | None = None
+    alpha_t: float = 1.0
+    T_KN: float | None = None
+    T_Kmax: float | None = None
+    T_Kmax1: float | None = None
+    T_KV: float | None = None
+    delta_T_Kmax: float | None = None
+    static_friction_torque: float | None = None
+    material_kind: str = "carbon"
+    elements: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Joint:
+    """A Hooke's (Cardan) joint: input body -> output body (the output body's kind is 'cardan')."""
+
+    name: str
+    input_body: int
+    output_body: int
+    beta0: float  # rad, design inclination
+    psi: float = 0.0  # rad, input-yoke phase offset (see module doc)
+    spider_I: tuple[float, float, float] = (0.0, 0.0, 0.0)  # kg*m^2 about arm 1, arm 2, normal
+    dynamic: bool = False
+    k_beta: float = 0.0  # N*m/rad
+    J_beta: float = 0.0  # kg*m^2
+    c_beta: float = 0.0  # N*m*s/rad
+    T_rated: float | None = None
+    T_peak: float | None = None
+    pair: int = -1  # index of the partner joint of a double Cardan, -1 if single
+    arrangement: Literal["Z", "W"] = "Z"
+
+
+@dataclass(frozen=True)
+class PrimeMoverModel:
+    """What the loads need of the prime mover (SI)."""
+
+    kind: str
+    body: int
+    rated_power: float  # W
+    rated_speed: float  # rad/s of the prime-mover shaft
+    torque_curve: tuple[tuple[float, float], ...]  # (rad/s, N*m), max torque against speed
+    control: str  # 'speed' | 'torque' | 'fixed_speed'
+    kp: float  # N*m/(rad/s)
+    ki: float  # N*m/rad
+    harmonics: tuple[tuple[float, float, float], ...] = ()  # (order, amplitude N*m, phase rad)
+    direct_drive: bool = False
+
+
+@dataclass(frozen=True)
+class PropellerModel:
+    """What the loads need of the propeller (SI)."""
+
+    body: int
+    diameter: float
+    hub_diameter: float
+    blades: int
+    pitch_07: float
+    kind: str
+    pitch: str
+    expanded_area_ratio: float
+    torque_at_rated: float  # N*m, hydrodynamic torque at rated (MCR) propeller speed, free running
+    rated_speed: float  # rad/s, propeller speed at MCR
+    bollard_speed: float | None  # rad/s
+    distance_to_joint: float | None  # m
+
+
+@dataclass(frozen=True)
+class ShaftLine:
+    """The whole model. Create it with ``shaftcheck.model.build_model(spec)``."""
+
+    name: str
+    bodies: tuple[Body, ...]
+    springs: tuple[Spring, ...]
+    joints: tuple[Joint, ...]
+    prime_mover: PrimeMoverModel
+    propeller: PropellerModel
+    notes: tuple[str, ...] = field(default=())  # modelling decisions worth printing (condensations, ...)
+
+    # ---- coordinates -------------------------------------------------------------------------------
+    @property
+    def independent_bodies(self) -> list[int]:
+        return [i for i, b in enumerate(self.bodies) if b.kind == "independent"]
+
+    @property
+    def dynamic_joints(self) -> list[int]:
+        return [j for j, jt in enumerate(self.joints) if jt.dynamic]
+
+    @property
+    def n_torsional(self) -> int:
+        return len(self.independent_bodies)
+
+    @property
+    def n_dof(self) -> int:
+        return self.n_torsional + len(self.dynamic_joints)
+
+    def body_coordinate(self, body: int) -> int:
+        """Coordinate index of an independent body (ValueError for a dependent one)."""
+        return self.independent_bodies.index(body)
+
+    def beta_coordinate(self, joint: int) -> int:
+        """Coordinate index of a dynamic joint's beta (ValueError for a fixed one)."""
+        return self.n_torsional + self.dynamic_joints.index(joint)
+
+    def speed_ratio(self, body: int) -> float:
+        """Mean speed of ``body`` per unit speed of the prime-mover body (gears; Cardans average 1)."""
+        ratio = 1.0
+        b = self.bodies[body]
+        while b.kind != "independent" or body != self.prime_mover.body:
+            if b.kind == "gear":
+                ratio /= b.ratio
+                body = b.source
+            elif b.kind == "cardan":
+                body = b.source
+            else:
+                # independent body: walk springs toward the prime mover
+                prev = [s.a for s in self.springs if s.b == body]
+                if not prev:
+                    break
+                body = prev[0]
+            b = self.bodies[body]
+        return ratio
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    def body_index(self, name: str) -> int:
+        """Index of the body that lumps the spec element ``name`` (or whose name is ``name``)."""
+        for i, b in enumerate(self.bodies):
+            if b.name == name or name in b.elements:
+                return i
+        raise KeyError(name)
+
+    def inertia_vector(self) -> np.ndarray:
+        return np.array([b.J for b in self.bodies])
