@@ -17,7 +17,7 @@ output yoke, normal to the cross):
     w2 = s s1 theta_dot / sqrt(D)
     w3 = c theta_dot / sqrt(D)
 
-Every function is written with numpy ufuncs only, so it works on scalars and arrays from Python and
+Every function is written with numpy ufuncs only and calls no other function of this module, so it works on scalars and arrays from Python and
 is compiled unchanged by numba for the solver kernel.
 
 References: ../docs/theory.md §1 (derivations); the transmission law tan(theta_out) = tan(theta)/cos(beta)
@@ -48,19 +48,24 @@ def output_angle(theta, beta):
 
 def speed_ratio(theta, beta):
     """R = omega_out / omega_in = cos(beta) / D [-] at fixed beta."""
-    return np.cos(beta) / joint_D(theta, beta)
+    s = np.sin(beta)
+    c1 = np.cos(theta)
+    return np.cos(beta) / (1.0 - s * s * c1 * c1)
 
 
 def speed_ratio_dtheta(theta, beta):
     """dR/dtheta = -cos(beta) sin^2(beta) sin(2 theta) / D^2 [1/rad]."""
     s = np.sin(beta)
-    D = joint_D(theta, beta)
+    c1 = np.cos(theta)
+    D = 1.0 - s * s * c1 * c1
     return -np.cos(beta) * s * s * np.sin(2.0 * theta) / (D * D)
 
 
 def tilt_sensitivity(theta, beta):
     """G = d theta_out / d beta = sin(beta) sin(theta) cos(theta) / D [-]."""
-    return np.sin(beta) * np.sin(theta) * np.cos(theta) / joint_D(theta, beta)
+    s = np.sin(beta)
+    c1 = np.cos(theta)
+    return s * np.sin(theta) * c1 / (1.0 - s * s * c1 * c1)
 
 
 def speed_ratio_dbeta(theta, beta):
@@ -68,7 +73,7 @@ def speed_ratio_dbeta(theta, beta):
     s = np.sin(beta)
     c = np.cos(beta)
     c1 = np.cos(theta)
-    D = joint_D(theta, beta)
+    D = 1.0 - s * s * c1 * c1
     return s * (c1 * c1 * (1.0 + c * c) - 1.0) / (D * D)
 
 
@@ -78,7 +83,7 @@ def tilt_sensitivity_dbeta(theta, beta):
     c = np.cos(beta)
     s1 = np.sin(theta)
     c1 = np.cos(theta)
-    D = joint_D(theta, beta)
+    D = 1.0 - s * s * c1 * c1
     return s1 * c1 * c * (D + 2.0 * s * s * c1 * c1) / (D * D)
 
 

@@ -1,0 +1,168 @@
+"""Translate a :class:`ShaftLine` into the solver's array form (:class:`SystemArrays`).
+
+The solver stage only sees arrays; this is the one place where the model's objects are packed.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shaftcheck.model.shaftline import ShaftLine
+from shaftcheck.solver import system as S
+
+
+def coordinate_speed_ratios(line: ShaftLine) -> np.ndarray:
+    """Mean speed of each coordinate per unit prime-mover speed (0 for inclination coordinates).
+
+    Gears divide by their ratio; Cardan joints transmit the mean speed unchanged; springs connect
+    bodies that turn at the same mean speed.
+    """
+    nb = len(line.bodies)
+    ratio = np.full(nb, np.nan)
+    ratio[line.prime_mover.body] = 1.0
+    changed = True
+    while changed:
+        changed = False
+        for b, body in enumerate(line.bodies):
+            if np.isnan(ratio[b]) and body.kind != "independent" and not np.isnan(ratio[body.source]):
+                ratio[b] = ratio[body.source] / (body.ratio if body.kind == "gear" else 1.0)
+                changed = True
+            if not np.isnan(ratio[b]) and body.kind != "independent" and np.isnan(ratio[body.source]):
+                ratio[body.source] = ratio[b] * (body.ratio if body.kind == "gear" else 1.0)
+                changed = True
+        for s in line.springs:
+            if np.isnan(ratio[s.a]) and not np.isnan(ratio[s.b]):
+                ratio[s.a] = ratio[s.b]
+                changed = True
+            if np.isnan(ratio[s.b]) and not np.isnan(ratio[s.a]):
+                ratio[s.b] = ratio[s.a]
+                changed = True
+    if np.isnan(ratio).any():
+        missing = [line.bodies[i].name for i in np.flatnonzero(np.isnan(ratio))]
+        raise ValueError(f"bodies not connected to the prime mover: {missing}")
+    out = np.zeros(line.n_dof)
+    for c, b in enumerate(line.independent_bodies):
+        out[c] = ratio[b]
+    return out
+
+
+def body_speed_ratios(line: ShaftLine) -> np.ndarray:
+    """Mean speed of each body per unit prime-mover speed."""
+    per_coord = coordinate_speed_ratios(line)
+    out = np.zeros(len(line.bodies))
+    for b, body in enumerate(line.bodies):
+        if body.kind == "independent":
+            out[b] = per_coord[line.body_coordinate(b)]
+    for b, body in enumerate(line.bodies):
+        if body.kind != "independent":
+            out[b] = out[body.source] / (body.ratio if body.kind == "gear" else 1.0)
+    return out
+
+
+def phase_reference_body(line: ShaftLine) -> int:
+    """The body whose angle defines the ice start phase: the input yoke of the first Cardan joint
+    (theta_1 = 0 when that yoke lies in the plane of the shafts), else the prime-mover body
+    (crank angle for a diesel), DESIGN §4."""
+    if line.joints:
+        return line.joints[0].input_body
+    return line.prime_mover.body
+
+
+def bending_coordinate(line: ShaftLine) -> int:
+    """Coordinate of the beta that the ice bending moment drives: the joint nearest the propeller,
+    if its inclination is dynamic; -1 otherwise."""
+    if not line.joints:
+        return -1
+    last = len(line.joints) - 1
+    if line.joints[last].dynamic:
+        return line.beta_coordinate(last)
+    return -1
+
+
+def system_arrays(line: ShaftLine) -> S.SystemArrays:
+    """Pack ``line`` into arrays (prime-mover loads are filled per operating point by the caller)."""
+    nb = len(line.bodies)
+    body_i = np.zeros((nb, 4), dtype=np.int64)
+    body_f = np.zeros((nb, 3))
+    kinds = {"independent": S.KIND_INDEPENDENT, "gear": S.KIND_GEAR, "cardan": S.KIND_CARDAN}
+    for b, body in enumerate(line.bodies):
+        body_i[b, S.B_KIND] = kinds[body.kind]
+        body_i[b, S.B_COORD] = line.body_coordinate(b) if body.kind == "independent" else -1
+        body_i[b, S.B_SRC] = body.source
+        body_i[b, S.B_JOINT] = body.joint
+        body_f[b, S.B_J] = body.J
+        body_f[b, S.B_CABS] = body.c_abs
+        body_f[b, S.B_RATIO] = body.ratio
+        if body.kind != "independent" and body.source >= b:
+            raise ValueError(f"body {body.name!r} follows a body that comes after it")
+    nj = len(line.joints)
+    joint_i = np.zeros((nj, 3), dtype=np.int64)
+    joint_f = np.zeros((nj, 9))
+    for j, jt in enumerate(line.joints):
+        joint_i[j, S.J_IN] = jt.input_body
+        joint_i[j, S.J_OUT] = jt.output_body
+        joint_i[j, S.J_BCOORD] = line.beta_coordinate(j) if jt.dynamic else -1
+        joint_f[j, S.J_PSI] = jt.psi
+        joint_f[j, S.J_BETA] = jt.beta0
+        joint_f[j, S.J_I1 : S.J_I3 + 1] = jt.spider_I
+        joint_f[j, S.J_JB] = jt.J_beta
+        joint_f[j, S.J_KB] = jt.k_beta
+        joint_f[j, S.J_CB] = jt.c_beta
+        joint_f[j, S.J_BREST] = jt.beta0
+    ns = len(line.springs)
+    spring_i = np.zeros((ns, 2), dtype=np.int64)
+    spring_f = np.zeros((ns, 2))
+    for s, sp in enumerate(line.springs):
+        spring_i[s] = (sp.a, sp.b)
+        spring_f[s] = (sp.k, sp.c)
+    n = line.n_dof
+    Cg = np.zeros((n, n))
+    gd = getattr(line, "global_damping", None)
+    if gd is not None:
+        gd = np.asarray(gd, dtype=float)
+        nt = line.n_torsional
+        if gd.shape != (nt, nt):
+            raise ValueError("global damping matrix does not match the torsional coordinates")
+        Cg[:nt, :nt] = gd
+    pm = line.prime_mover
+    load_i = np.zeros(5, dtype=np.int64)
+    load_i[S.L_MOTOR_BODY] = pm.body
+    load_i[S.L_PROP_BODY] = line.propeller.body
+    load_i[S.L_CONTROL] = {"speed": S.CONTROL_SPEED, "torque": S.CONTROL_TORQUE, "fixed_speed": S.CONTROL_FIXED_SPEED}[
+        pm.control
+    ]
+    load_i[S.L_BEND_COORD] = bending_coordinate(line)
+    load_i[S.L_PHASE_BODY] = phase_reference_body(line)
+    load_f = np.zeros(7)
+    load_f[S.L_KP] = pm.kp
+    load_f[S.L_KI] = pm.ki
+    load_f[S.L_WREF] = pm.rated_speed
+    load_f[S.L_Q0] = line.propeller.torque_at_rated
+    load_f[S.L_W0] = line.propeller.rated_speed
+    load_f[S.L_TSIGN] = 1.0
+    curve = np.array(pm.torque_curve, dtype=float).reshape(-1, 2)
+    harm = np.array(pm.harmonics, dtype=float).reshape(-1, 3)
+    beta_mask = np.zeros(n, dtype=bool)
+    beta_mask[line.n_torsional :] = True
+    names = {
+        "bodies": [b.name for b in line.bodies],
+        "springs": [s.name for s in line.springs],
+        "joints": [j.name for j in line.joints],
+        "coordinates": [line.bodies[b].name for b in line.independent_bodies]
+        + [f"beta {line.joints[j].name}" for j in line.dynamic_joints],
+    }
+    return S.SystemArrays(
+        body_i=np.ascontiguousarray(body_i),
+        body_f=np.ascontiguousarray(body_f),
+        joint_i=np.ascontiguousarray(joint_i),
+        joint_f=np.ascontiguousarray(joint_f),
+        spring_i=np.ascontiguousarray(spring_i),
+        spring_f=np.ascontiguousarray(spring_f),
+        global_damping=np.ascontiguousarray(Cg),
+        load_i=load_i,
+        load_f=load_f,
+        torque_curve=np.ascontiguousarray(curve),
+        harmonics=np.ascontiguousarray(harm),
+        beta_mask=beta_mask,
+        names=names,
+    )

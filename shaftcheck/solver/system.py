@@ -1,0 +1,115 @@
+"""The array form of a mechanical system the solver integrates (it knows no spec, no rules, no files).
+
+A *body-chain system* is a set of rigid rotating bodies whose angles are either independent
+coordinates or follow a source body kinematically (gear: theta = theta_src / ratio; Cardan joint:
+theta = F(theta_src + psi, beta) - psi), springs and viscous dampers between bodies, absolute dampers,
+joint inclinations beta that are either held or are coordinates themselves (with tilt inertia,
+bending stiffness and damping), and the loads: a prime-mover torque on one body, a propeller
+hydrodynamic torque and a tabulated ice torque/bending moment on another.
+
+Everything is packed into a handful of contiguous arrays so that one compiled kernel (numba) can
+evaluate the equations of motion for any line. ``SystemArrays`` is built by
+``shaftcheck.model.compiled.system_arrays`` from a ShaftLine.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+# body_i columns
+B_KIND, B_COORD, B_SRC, B_JOINT = 0, 1, 2, 3
+KIND_INDEPENDENT, KIND_GEAR, KIND_CARDAN = 0, 1, 2
+# body_f columns
+B_J, B_CABS, B_RATIO = 0, 1, 2
+# joint_i columns
+J_IN, J_OUT, J_BCOORD = 0, 1, 2
+# joint_f columns
+J_PSI, J_BETA, J_I1, J_I2, J_I3, J_JB, J_KB, J_CB, J_BREST = range(9)
+# load_i entries
+L_MOTOR_BODY, L_PROP_BODY, L_CONTROL, L_BEND_COORD, L_PHASE_BODY = range(5)
+CONTROL_SPEED, CONTROL_TORQUE, CONTROL_FIXED_SPEED = 0, 1, 2
+# load_f entries
+L_KP, L_KI, L_WREF, L_TFF, L_Q0, L_W0, L_TSIGN = range(7)
+# maximum number of coordinates one body angle may depend on (1 torsional root + joint betas)
+MAX_DEPS = 4
+
+
+@dataclass
+class IceInput:
+    """Tabulated ice excitation on a uniform grid of propeller angle since the first impact.
+
+    ``torque`` [N*m] acts against the rotation of the propeller body; the bending moment on the beta
+    coordinate ``L_BEND_COORD`` is cos(psi_c)*bend_c + sin(psi_c)*bend_s [N*m], psi_c being the
+    propeller body angle at the first impact. Outside the table the ice load is zero.
+    """
+
+    dphi: float
+    torque: np.ndarray
+    bend_c: np.ndarray
+    bend_s: np.ndarray
+
+    @staticmethod
+    def none() -> IceInput:
+        z = np.zeros(2)
+        return IceInput(1.0, z, z.copy(), z.copy())
+
+    def stacked(self) -> np.ndarray:
+        return np.ascontiguousarray(np.vstack([self.torque, self.bend_c, self.bend_s]), dtype=np.float64)
+
+    @property
+    def span(self) -> float:
+        """Propeller angle covered by the table [rad]."""
+        return self.dphi * (self.torque.size - 1)
+
+
+@dataclass
+class SystemArrays:
+    """The whole system as arrays (see module docstring); ``n`` coordinates, ``beta_mask`` marks betas."""
+
+    body_i: np.ndarray  # int64 [nb, 4]
+    body_f: np.ndarray  # float64 [nb, 3]
+    joint_i: np.ndarray  # int64 [nj, 3]
+    joint_f: np.ndarray  # float64 [nj, 9]
+    spring_i: np.ndarray  # int64 [ns, 2]
+    spring_f: np.ndarray  # float64 [ns, 2]  (k, c)
+    global_damping: np.ndarray  # float64 [n, n]
+    load_i: np.ndarray  # int64 [5]
+    load_f: np.ndarray  # float64 [7]
+    torque_curve: np.ndarray  # float64 [m, 2] (speed rad/s, max torque N*m) of the prime-mover body
+    harmonics: np.ndarray  # float64 [h, 3] (order, amplitude N*m, phase rad) on the prime-mover body angle
+    beta_mask: np.ndarray  # bool [n]
+    names: dict[str, list[str]] = field(default_factory=dict)
+
+    @property
+    def n(self) -> int:
+        return int(self.beta_mask.size)
+
+    def with_betas(self, betas: np.ndarray) -> SystemArrays:
+        """A copy whose joints have the given design inclinations (fixed value and tilt-spring rest angle)."""
+        jf = self.joint_f.copy()
+        jf[:, J_BETA] = betas
+        jf[:, J_BREST] = betas
+        return SystemArrays(
+            self.body_i, self.body_f, self.joint_i, jf, self.spring_i, self.spring_f, self.global_damping,
+            self.load_i, self.load_f.copy(), self.torque_curve, self.harmonics, self.beta_mask, self.names,
+        )
+
+    def with_loads(self, **values: float) -> SystemArrays:
+        """A copy with some ``load_f`` entries replaced (keys: kp, ki, w_ref, t_ff, q0, w0)."""
+        keys = {"kp": L_KP, "ki": L_KI, "w_ref": L_WREF, "t_ff": L_TFF, "q0": L_Q0, "w0": L_W0}
+        lf = self.load_f.copy()
+        for k, v in values.items():
+            lf[keys[k]] = v
+        return SystemArrays(
+            self.body_i, self.body_f, self.joint_i, self.joint_f, self.spring_i, self.spring_f,
+            self.global_damping, self.load_i, lf, self.torque_curve, self.harmonics, self.beta_mask, self.names,
+        )
+
+    def args(self) -> tuple:
+        """The positional array arguments of the compiled kernels, in order."""
+        return (
+            self.body_i, self.body_f, self.joint_i, self.joint_f, self.spring_i, self.spring_f,
+            self.global_damping, self.load_i, self.load_f, self.torque_curve, self.harmonics,
+        )
