@@ -255,7 +255,7 @@ def motor_torque(w_m, th_m, z_n, e_n, dt, load_i, load_f, curve, harm):
 @_jit
 def assemble(
     q, v, a, body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm,
-    ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n, dt, want_tangent,
+    ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n, dt, want_tangent, ice_w=0.0, t_now=0.0,
 ):
     """Mass matrix, the non-inertial residual part and (optionally) the Newton tangents.
 
@@ -516,7 +516,11 @@ def assemble(
     dMy = 0.0
     if ice_on:
         phi = th[pb] - th_p0
+        if ice_w > 0.0:
+            phi = ice_w * t_now
         Qi, dQi = table_lookup(ice, 0, ice_dphi, phi)
+        if ice_w > 0.0:
+            dQi = 0.0
         bcoord = load_i[L_BEND_COORD]
         if bcoord >= 0:
             bcv, dbc = table_lookup(ice, 1, ice_dphi, phi)
@@ -525,6 +529,8 @@ def assemble(
             sps = np.sin(psi_c)
             My = cps * bcv + sps * bsv
             dMy = cps * dbc + sps * dbs
+            if ice_w > 0.0:
+                dMy = 0.0
             rest[bcoord] -= My
             if want_tangent:
                 for m in range(K):

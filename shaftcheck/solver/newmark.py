@@ -49,7 +49,7 @@ BETA_MAX = np.pi / 4.0
 @_jit
 def _newton(
     q, q_n, v_n, a_n, dt, free, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
-    tol_q, tol_r, max_iter,
+    tol_q, tol_r, max_iter, ice_w, t_new,
 ):
     """Newton iterations on the coordinates where ``free`` is True; q is updated in place.
 
@@ -74,7 +74,7 @@ def _newton(
         v = v_n + 0.5 * dt * (a_n + a)
         M, rest, Kq, Cv, _, _ = assemble(
             q, v, a, body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm,
-            ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n, dt, True,
+            ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n, dt, True, ice_w, t_new,
         )
         r = M @ a + rest
         KT = c0 * M + c1 * Cv + Kq
@@ -91,14 +91,18 @@ def _newton(
             return it + 1, False, rnorm
         dq = np.linalg.solve(Ks, rs)
         dmax = 0.0
+        qmax = 0.0
         for ii in range(nf):
             q[sel[ii]] += dq[ii]
             if abs(dq[ii]) > dmax:
                 dmax = abs(dq[ii])
-        if dmax <= tol_q and rnorm <= tol_r:
+            if abs(q[sel[ii]]) > qmax:
+                qmax = abs(q[sel[ii]])
+        # unwrapped angles grow with time: an increment below a few ulps of |q| is round-off
+        floor = 8.0 * 2.220446049250313e-16 * (1.0 + qmax)
+        if dmax <= max(tol_q, floor) and rnorm <= tol_r:
             return it + 1, True, rnorm
-        if dmax <= 1e-3 * tol_q:
-            # the increment is far below the angle resolution: the residual is at round-off level
+        if dmax <= floor:
             return it + 1, True, rnorm
     return max_iter, False, rnorm
 
@@ -106,7 +110,7 @@ def _newton(
 @_jit
 def newmark_step(
     q_n, v_n, a_n, z_n, e_n, dt, fixed, beta_mask, coupling, coupling_tol, sysargs,
-    ice, ice_dphi, ice_on, th_p0, psi_c, tol_q, tol_r, max_iter, max_coupling,
+    ice, ice_dphi, ice_on, th_p0, psi_c, tol_q, tol_r, max_iter, max_coupling, ice_w, t_new,
 ):
     """One Newmark step. Returns (q, v, a, z, e, spring_T, extras, newton_iters, coupling_iters, status)."""
     body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm = sysargs
@@ -128,7 +132,7 @@ def newmark_step(
             free[i] = not fixed[i]
         it, ok, _ = _newton(
             q, q_n, v_n, a_n, dt, free, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
-            tol_q, tol_r, max_iter,
+            tol_q, tol_r, max_iter, ice_w, t_new,
         )
         iters += it
         if not ok:
@@ -145,7 +149,7 @@ def newmark_step(
             b_prev = q.copy()
             it, ok, _ = _newton(
                 q, q_n, v_n, a_n, dt, free_t, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
-                tol_q, tol_r, max_iter,
+                tol_q, tol_r, max_iter, ice_w, t_new,
             )
             iters += it
             if not ok:
@@ -153,7 +157,7 @@ def newmark_step(
                 break
             it, ok, _ = _newton(
                 q, q_n, v_n, a_n, dt, free_b, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
-                tol_q, tol_r, max_iter,
+                tol_q, tol_r, max_iter, ice_w, t_new,
             )
             iters += it
             if not ok:
@@ -181,7 +185,7 @@ def newmark_step(
             v[i] = v_n[i]
     _, _, _, _, spring_T, extras = assemble(
         q, v, a, body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm,
-        ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n, dt, False,
+        ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n, dt, False, ice_w, t_new,
     )
     z = extras[1]
     e = extras[2]
@@ -189,14 +193,14 @@ def newmark_step(
 
 
 @_jit
-def consistent_acceleration(q, v, z, e, fixed, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c):
+def consistent_acceleration(q, v, z, e, fixed, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, ice_w=0.0, t_now=0.0):
     """Solve M(q) a = -(h + f - Q) for the free coordinates (a = 0 on prescribed ones)."""
     body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm = sysargs
     n = q.size
     a0 = np.zeros(n)
     M, rest, _, _, spring_T, extras = assemble(
         q, v, a0, body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm,
-        ice, ice_dphi, ice_on, th_p0, psi_c, z, e, 0.0, False,
+        ice, ice_dphi, ice_on, th_p0, psi_c, z, e, 0.0, False, ice_w, t_now,
     )
     nf = 0
     for i in range(n):
@@ -248,7 +252,7 @@ def _body_angle_speed(q, v, body, body_i, body_f, joint_i, joint_f):
 def integrate(
     q0, v0, a0, z0, e0, t0, dt, nsteps, fixed, beta_mask, coupling, coupling_tol, sysargs,
     ice, ice_dphi, ice_on, th_p0, psi_c, phi_end, tol_q, tol_r, max_iter, max_coupling,
-    min_prop_speed, record_every, phase_targets,
+    min_prop_speed, record_every, phase_targets, ice_w=0.0,
 ):
     """March up to ``nsteps`` steps (or, when ``ice_on``, until the propeller has turned ``phi_end``
     since th_p0), tracking envelopes; optionally record histories and capture phase snapshots.
@@ -309,7 +313,7 @@ def integrate(
     # record the initial state
     if record_every > 0:
         _, spring_T0, extras0 = consistent_acceleration(
-            q, v, z, e, fixed, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c
+            q, v, z, e, fixed, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, ice_w, t
         )
         hist_t[0] = t
         hist_q[0] = q
@@ -345,7 +349,7 @@ def integrate(
             continue
         qn, vn, an, zn, en, sT, ex, it, cit, st = newmark_step(
             q, v, a, z, e, h, fixed, beta_mask, coupling, coupling_tol, sysargs,
-            ice, ice_dphi, ice_on, th_p0, psi_c, tol_q, tol_r, max_iter, max_coupling,
+            ice, ice_dphi, ice_on, th_p0, psi_c, tol_q, tol_r, max_iter, max_coupling, ice_w, t + h,
         )
         newton_total += it
         coupling_total += cit
@@ -417,7 +421,7 @@ def integrate(
             th_p, _ = _body_angle_speed(q, v, pb, body_i, body_f, joint_i, joint_f)
             if th_p - th_p0 >= phi_end:
                 break
-    if ice_on and status == ST_OK:
+    if ice_on and status == ST_OK and phi_end < 1e299:
         th_p, _ = _body_angle_speed(q, v, pb, body_i, body_f, joint_i, joint_f)
         if th_p - th_p0 < phi_end:
             status = ST_STEP_LIMIT

@@ -30,7 +30,10 @@ from shaftcheck.solver.system import (
     SystemArrays,
 )
 
-SOLVER_VERSION = "1"  # bump when results of an unchanged input may change (cache key)
+SOLVER_VERSION = "1"
+
+# positions in the tuple returned by newmark.integrate (see its docstring)
+R_SNAP_Q = 25  # bump when results of an unchanged input may change (cache key)
 
 
 @dataclass(frozen=True)
@@ -253,11 +256,11 @@ def steady_state(
         target = np.array([(start + rev + 1) * 2 * math.pi])
         res = nm.integrate(q, v, a, z, e, t, dt, 3 * n_rev, *common, 0, target)
         _check(res, where)
-        if res[26].shape[0] != 1:
+        if res[R_SNAP_Q].shape[0] != 1:
             raise AnalysisError("the reference body did not complete a revolution (steady state)", where)
         # restart exactly from the snapshot at the revolution boundary
-        q, v = res[26][0].copy(), res[27][0].copy()
-        z, e, t = float(res[28][0]), float(res[29][0]), float(res[30][0])
+        q, v = res[R_SNAP_Q][0].copy(), res[R_SNAP_Q + 1][0].copy()
+        z, e, t = float(res[R_SNAP_Q + 2][0]), float(res[R_SNAP_Q + 3][0]), float(res[R_SNAP_Q + 4][0])
         a, _, _ = nm.consistent_acceleration(q, v, z, e, fixed, args, ice_arr, ice.dphi, False, 0.0, 0.0)
         envs.append((res[9].copy(), res[10].copy()))
         steps += int(res[6])
@@ -275,11 +278,11 @@ def steady_state(
     order = np.argsort(np.mod(phases, 2 * math.pi), kind="stable")
     res = nm.integrate(q, v, a, z, e, t, dt, 3 * n_rev, *common, 0, targets)
     _check(res, where)
-    if res[26].shape[0] != targets.size:
+    if res[R_SNAP_Q].shape[0] != targets.size:
         raise AnalysisError("not every ice start phase was reached in the snapshot revolution", where)
     inv = np.empty_like(order)
     inv[order] = np.arange(order.size)
-    snap = [np.ascontiguousarray(res[k][inv]) for k in range(26, 32)]
+    snap = [np.ascontiguousarray(res[k][inv]) for k in range(R_SNAP_Q, R_SNAP_Q + 6)]
     steps += int(res[6])
     newton += int(res[17])
     coupling += int(res[18])
@@ -392,3 +395,51 @@ def natural_frequencies(sysa: SystemArrays, q: np.ndarray, v: np.ndarray) -> np.
     evals = np.linalg.eigvals(np.linalg.solve(M, Ks))
     lam = np.clip(np.sort(np.real(evals)), 0.0, None)
     return np.sqrt(lam) / (2 * math.pi)
+
+
+def march(
+    sysa: SystemArrays,
+    q0: np.ndarray,
+    v0: np.ndarray,
+    dt: float,
+    nsteps: int,
+    coupling: str = "monolithic",
+    coupling_tol: float = 1e-9,
+    record_every: int = 1,
+    ice: IceInput | None = None,
+    ice_start_angle: float = 0.0,
+    tol_q: float = 1e-12,
+    tol_r: float = 1e-6,
+    z0: float = 0.0,
+    ice_time_speed: float = 0.0,
+) -> tuple[History, dict]:
+    """Integrate ``nsteps`` steps from (q0, v0) with a consistent initial acceleration.
+
+    A thin wrapper used by tests, examples and the verification scripts; the loads are those packed in
+    ``sysa``. With ``ice`` the table is applied from the start (propeller angle ``ice_start_angle``);
+    with ``ice_time_speed > 0`` the table follows time at that fixed speed instead of the propeller
+    angle (only for comparisons with linear time-domain tools).
+    Returns the history and a dict of counters (newton, coupling iterations, steps)."""
+    fixed = _fixed_mask(sysa)
+    args = sysa.args()
+    ice_on = ice is not None
+    ice = ice or IceInput.none()
+    ice_arr = ice.stacked()
+    q0 = np.asarray(q0, dtype=float).copy()
+    v0 = np.asarray(v0, dtype=float).copy()
+    a0, _, _ = nm.consistent_acceleration(q0, v0, z0, 0.0, fixed, args, ice_arr, ice.dphi, ice_on,
+                                          ice_start_angle, ice_start_angle, ice_time_speed, 0.0)
+    code = SolverSettings(dt=dt, coupling=coupling).coupling_code()
+    res = nm.integrate(
+        q0, v0, a0, z0, 0.0, 0.0, dt, nsteps, fixed, sysa.beta_mask, code, coupling_tol, args, ice_arr, ice.dphi,
+        ice_on, ice_start_angle, ice_start_angle, 1e300, tol_q, tol_r, 50, 200, -1e300, record_every, np.zeros(0),
+        ice_time_speed,
+    )
+    _check(res, None)
+    hx = res[24]
+    hist = History(
+        t=res[20], q=res[21], v=res[22], spring_torque=res[23], motor_torque=hx[:, 0], ice_torque=hx[:, 3],
+        bending_moment=hx[:, 4], hydro_torque=hx[:, 5],
+    )
+    return hist, {"newton": int(res[17]), "coupling": int(res[18]), "coupling_max": int(res[19]),
+                  "steps": int(res[6])}

@@ -1,0 +1,376 @@
+"""Verification of the equations of motion and the Newmark solver against independent references.
+
+Case numbers V7–V16 refer to the verification table of docs/validation.md (after reference/theory.md §4).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from solver_models import RPM, chain_line, joint_chain_line, joint_line
+
+from shaftcheck.model.compiled import system_arrays
+from shaftcheck.solver import newmark as nm
+from shaftcheck.solver.dynamics import assemble, kinetic_energy, mass_matrix, potential_energy
+from shaftcheck.solver.run import march
+from shaftcheck.solver.system import IceInput
+
+NO_ICE = IceInput.none()
+
+
+def _rest(sa, q, v, a=None, tangent=False):
+    a = np.zeros_like(q) if a is None else a
+    return assemble(q, v, a, *sa.args(), NO_ICE.stacked(), 1.0, False, 0.0, 0.0, 0.0, 0.0, 0.0, tangent)
+
+
+def _state4():
+    q = np.array([0.3, 0.31, 0.33, math.radians(8.0)])
+    v = np.array([20.9, 21.0, 26.0, 0.4])
+    return q, v
+
+
+# ---------------------------------------------------------------------------------------------------
+# consistency of M(q), the Christoffel term and the Newton tangent (finite differences)
+
+
+def test_velocity_term_equals_christoffel_symbols_of_mass_matrix():
+    """h_i = sum_jk (dM_ij/dq_k - 1/2 dM_jk/dq_i) v_j v_k with dM/dq by central differences of M(q)."""
+    sa = system_arrays(joint_line())
+    q, v = _state4()
+    n = q.size
+    eps = 1e-6
+    dM = np.zeros((n, n, n))  # dM[:, :, k] = dM/dq_k
+    for k in range(n):
+        e = np.zeros(n)
+        e[k] = eps
+        dM[:, :, k] = (mass_matrix(q + e, *sa.args()[:4]) - mass_matrix(q - e, *sa.args()[:4])) / (2 * eps)
+    h_fd = np.einsum("ijk,j,k->i", dM, v, v) - 0.5 * np.einsum("jki,j,k->i", dM, v, v)
+    # rest = h + f - Q; springs and loads are velocity-free here except the dampers (c = 0 in this model)
+    _, rest_v, *_ = _rest(sa, q, v)
+    _, rest_0, *_ = _rest(sa, q, np.zeros(n))
+    h = rest_v - rest_0
+    assert np.allclose(h, h_fd, rtol=1e-6, atol=1e-6 * np.abs(h_fd).max())
+
+
+def test_newton_tangent_matches_finite_differences():
+    """Cv = d rest/dv exactly; Kq = d(M a + rest)/dq up to the omitted dh/dq (checked separately small)."""
+    sa = system_arrays(joint_line(c1=2e3, c2=1e3, c_beta=5e3, q0=2e5))
+    q, v = _state4()
+    a = np.array([3.0, -20.0, 15.0, 1.0])
+    n = q.size
+    M, rest, Kq, Cv, *_ = _rest(sa, q, v, a, tangent=True)
+    eps = 1e-6
+    Cv_fd = np.zeros((n, n))
+    Kq_fd = np.zeros((n, n))
+    Kq_noh = np.zeros((n, n))
+    for k in range(n):
+        e = np.zeros(n)
+        e[k] = eps
+        Cv_fd[:, k] = (_rest(sa, q, v + e, a)[1] - _rest(sa, q, v - e, a)[1]) / (2 * eps)
+        rp = mass_matrix(q + e, *sa.args()[:4]) @ a + _rest(sa, q + e, v, a)[1]
+        rm = mass_matrix(q - e, *sa.args()[:4]) @ a + _rest(sa, q - e, v, a)[1]
+        Kq_fd[:, k] = (rp - rm) / (2 * eps)
+        # the same derivative at zero velocity has no dh/dq contribution
+        rp0 = mass_matrix(q + e, *sa.args()[:4]) @ a + _rest(sa, q + e, np.zeros(n), a)[1]
+        rm0 = mass_matrix(q - e, *sa.args()[:4]) @ a + _rest(sa, q - e, np.zeros(n), a)[1]
+        Kq_noh[:, k] = (rp0 - rm0) / (2 * eps)
+    assert np.allclose(Cv, Cv_fd, rtol=1e-6, atol=1e-6 * np.abs(Cv_fd).max())
+    _, _, Kq0, *_ = _rest(sa, q, np.zeros(n), a, tangent=True)
+    assert np.allclose(Kq0, Kq_noh, rtol=1e-6, atol=1e-6 * np.abs(Kq_noh).max())
+    # what Kq leaves out (dh/dq) is tiny against the Newmark inertia term 4 M / dt^2 at dt = 1e-4
+    omitted = np.abs(Kq_fd - Kq).max()
+    assert omitted < 1e-6 * np.abs(4 * M / 1e-8).max()
+
+
+# ---------------------------------------------------------------------------------------------------
+# V7: beta = 0 gives the plain linear chain
+
+
+def _linear_newmark(Mm, Cm, Km, f_of_t, q0, v0, dt, nsteps):
+    """Textbook linear Newmark (gamma 1/2, beta 1/4), effective-stiffness form (Chopra, Dynamics of
+    Structures, Table 5.4.2): an implementation independent of the solver under test."""
+    a0 = np.linalg.solve(Mm, f_of_t(0.0) - Cm @ v0 - Km @ q0)
+    Keff = Km + 2.0 / dt * Cm + 4.0 / dt**2 * Mm
+    q, v, a = q0.copy(), v0.copy(), a0
+    out = [q.copy()]
+    for i in range(nsteps):
+        t1 = (i + 1) * dt
+        rhs = f_of_t(t1) + Mm @ (4 / dt**2 * q + 4 / dt * v + a) + Cm @ (2 / dt * q + v)
+        q1 = np.linalg.solve(Keff, rhs)
+        v1 = 2 / dt * (q1 - q) - v
+        a1 = 4 / dt**2 * (q1 - q) - 4 / dt * v - a
+        q, v, a = q1, v1, a1
+        out.append(q.copy())
+    return np.array(out)
+
+
+def test_V7_zero_inclination_reduces_to_linear_chain():
+    line = joint_line(beta0=0.0, dynamic=False, c1=3e3, c2=2e3)
+    sa = system_arrays(line)
+    # at beta = 0 the output yoke follows the input yoke rigidly: 3 coordinates, yokes lumped with the spider I3
+    Mm = np.diag([2000.0, 50.0 + 50.0 + 4.0, 3000.0])
+    Km = np.array([[5e6, -5e6, 0], [-5e6, 5e6 + 3e6, -3e6], [0, -3e6, 3e6]])
+    Cm = np.array([[3e3, -3e3, 0], [-3e3, 5e3, -2e3], [0, -2e3, 2e3]])
+    q0 = np.array([0.0, 0.001, -0.002])
+    v0 = np.array([10.0, 10.0, 12.0])
+    dt, nsteps = 1e-4, 2000
+    ref = _linear_newmark(Mm, Cm, Km, lambda t: np.zeros(3), q0, v0, dt, nsteps)
+    hist, _ = march(sa, q0, v0, dt, nsteps)
+    # angles agree to the Newton tolerance accumulated over 2000 steps; twists (what loads the
+    # shafts) to 1e-8 of their amplitude
+    assert np.abs(hist.q - ref).max() < 1e-9
+    twist, twist_ref = np.diff(hist.q, axis=1), np.diff(ref, axis=1)
+    assert np.abs(twist - twist_ref).max() < 1e-8 * np.abs(twist_ref).max()
+
+
+def test_V7_linear_chain_matches_opentorsion_transient():
+    """openTorsion's dsim (zero-order-hold discretisation of the same linear chain) against the solver
+    with the ice table following time: agreement to the ZOH input lag, O(dt) (peers.md §2.10 measured
+    2.6e-4 of peak at 1e-5 s). Torques compared include the damper part, as openTorsion reports them."""
+    import opentorsion as ot
+
+    J = [300.0, 20.0, 50.0, 1500.0]
+    k = [8e6, 2e7, 1.2e7]
+    c = [0.002 * x for x in k]
+    dt, t_end, td = 1e-5, 0.1, 0.05
+    times = np.arange(0.0, t_end + dt / 2, dt)
+    pulse = np.where(times < td, 1e5 * np.sin(np.pi * times / td) ** 2, 0.0)
+    shafts = [ot.Shaft(i, i + 1, L=None, odl=None, k=k[i], c=c[i]) for i in range(3)]
+    disks = [ot.Disk(i, I=J[i]) for i in range(4)]
+    asm = ot.Assembly(shafts, disk_elements=disks)
+    exc = ot.TransientExcitation(asm.dofs, times)
+    exc.add_transient(3, -pulse)
+    ot_torque, _, _ = asm.dsim(exc)
+    # the same pulse as an 'ice' table following time at w = 1 rad/s (phi = t); zero initial speed
+    line = chain_line(J, k, c, speed=1.0)
+    sa = system_arrays(line).with_loads(q0=0.0, w0=1.0)
+    phi = np.linspace(0.0, td, 50001)
+    table = 1e5 * np.sin(np.pi * phi / td) ** 2
+    ice = IceInput(phi[1] - phi[0], table, np.zeros(phi.size), np.zeros(phi.size))
+    hist, _ = march(sa, np.zeros(4), np.zeros(4), dt, times.size - 1, ice=ice, ice_time_speed=1.0)
+    ours = hist.spring_torque.T  # [spring, time]
+    scale = np.abs(ours).max()
+    assert np.abs(ot_torque - ours).max() / scale < 1e-3
+
+
+# ---------------------------------------------------------------------------------------------------
+# V11, V12: Newmark period error and the half-sine shock spectrum on an SDOF
+
+
+def _sdof_line(J: float, k: float):
+    # ground = a fixed-speed prime mover at zero speed; the rotor is the propeller body
+    line = chain_line([1.0, J], [k], control="fixed_speed", speed=0.0)
+    return line
+
+
+def test_V11_newmark_period_elongation():
+    """T_num/T = Omega / (2 atan(Omega/2)), Omega = omega dt: 1.008171 at 20 steps, 1.001315 at 50."""
+    for steps, expected in ((20, 1.008171), (50, 1.001315)):
+        J, k = 10.0, 1e5
+        w = math.sqrt(k / J)
+        T = 2 * math.pi / w
+        dt = T / steps
+        sa = system_arrays(_sdof_line(J, k))
+        sa = sa.with_loads(w0=1.0)
+        hist, _ = march(sa, np.array([0.0, 1e-3]), np.zeros(2), dt, steps * 20)
+        x = hist.q[:, 1]
+        # the free response of the trapezoidal rule obeys x[n+1] + x[n-1] = 2 cos(W) x[n] exactly;
+        # W is the numerical phase advance per step, so T_num / T = (omega dt) / W
+        W = math.acos(np.sum((x[2:] + x[:-2]) * x[1:-1]) / (2 * np.sum(x[1:-1] ** 2)))
+        assert (w * dt) / W == pytest.approx(expected, abs=1e-6)
+        assert np.abs(x).max() == pytest.approx(1e-3, rel=1e-9)  # no amplitude decay
+
+
+@pytest.mark.parametrize("td_over_T,Rd", [(0.1, 0.39627), (0.25, 0.94281), (0.5, 1.57080), (1.0, 1.73205),
+                                            (1.5, 1.50000)])
+def test_V12_half_sine_shock_spectrum(td_over_T, Rd):
+    """Undamped SDOF under F0 sin(pi t/td): max|u|/u_st (Chopra §4.8, re-derived in theory.md §4)."""
+    J, k = 1.0, (2 * math.pi * 10.0) ** 2  # 10 Hz
+    T = 0.1
+    td = td_over_T * T
+    # the ice table is indexed by the propeller angle; hold the rotor speed ~constant by a tiny
+    # perturbation: we instead drive the pulse through the table on a rotor spinning at w_spin and
+    # measure the twist against a massive 'ground' body at the same speed.
+    w_spin = 500.0  # fast spin and a small load: the propeller angle maps onto time to ~1e-6
+    F0 = 1.0
+    line = chain_line([1e12, J], [k], control="torque", speed=w_spin)
+    sa = system_arrays(line).with_loads(q0=0.0, w0=w_spin)
+    phi = np.linspace(0.0, w_spin * td, 20001)
+    table = F0 * np.sin(np.pi * phi / (w_spin * td))
+    ice = IceInput(dphi=phi[1] - phi[0], torque=table, bend_c=np.zeros_like(table), bend_s=np.zeros_like(table))
+    dt = T / 2000
+    nsteps = int((td + 2 * T) / dt)
+    hist, _ = march(sa, np.zeros(2), np.array([w_spin, w_spin]), dt, nsteps, ice=ice, ice_start_angle=0.0)
+    u = hist.q[:, 0] - hist.q[:, 1]  # spring twist (ice torque opposes rotation: rotor lags)
+    u_st = F0 / k
+    assert np.abs(u).max() / u_st == pytest.approx(Rd, abs=2e-4)
+
+
+# ---------------------------------------------------------------------------------------------------
+# V13: two-DOF modal superposition
+
+
+def test_V13_two_dof_half_sine_modal_superposition():
+    """Free-free 2-inertia line, half-sine torque on the propeller: exact modal solution."""
+    J1, J2, k = 1000.0, 500.0, 1e7
+    F0, td = 200.0, 0.01
+    w_spin = 2000.0
+    line = chain_line([J1, J2], [k], control="torque", speed=w_spin)
+    sa = system_arrays(line).with_loads(q0=0.0, w0=w_spin)
+    phi = np.linspace(0.0, w_spin * td, 40001)
+    ice = IceInput(phi[1] - phi[0], F0 * np.sin(np.pi * phi / phi[-1]), np.zeros(phi.size), np.zeros(phi.size))
+    dt = 2e-6
+    nsteps = int(0.03 / dt)
+    hist, _ = march(sa, np.zeros(2), np.array([w_spin, w_spin]), dt, nsteps, ice=ice)
+    # elastic mode: twist x = q1 - q2 obeys mu x'' + k x = F(t) * J1/(J1+J2), mu = J1 J2/(J1+J2)
+    mu = J1 * J2 / (J1 + J2)
+    wn = math.sqrt(k / mu)
+    t = hist.t
+    Fm = F0 * J1 / (J1 + J2)
+    W = math.pi / td
+    # undamped response to Fm sin(W t) from rest, then free vibration
+    x_forced = Fm / (mu * (wn**2 - W**2)) * (np.sin(W * t) - W / wn * np.sin(wn * t))
+    x_td = Fm / (mu * (wn**2 - W**2)) * (math.sin(W * td) - W / wn * math.sin(wn * td))
+    v_td = Fm / (mu * (wn**2 - W**2)) * (W * math.cos(W * td) - W * math.cos(wn * td))
+    x_free = x_td * np.cos(wn * (t - td)) + v_td / wn * np.sin(wn * (t - td))
+    x_exact = np.where(t <= td, x_forced, x_free)
+    x_num = hist.q[:, 0] - hist.q[:, 1]
+    assert np.abs(x_num - x_exact).max() < 1e-4 * np.abs(x_exact).max()
+
+
+# ---------------------------------------------------------------------------------------------------
+# V14 energy, V15 order of accuracy against Radau, V16 staggered vs monolithic
+
+
+def _energy(sa, q, v):
+    return kinetic_energy(q, v, *sa.args()[:4]) + potential_energy(q, *sa.args()[:6])
+
+
+def test_V14_energy_conserved_undamped_joint_model():
+    sa = system_arrays(joint_line())
+    q0, v0 = _state4()
+    hist, counters = march(sa, q0, v0, 1e-4, 3000, record_every=10)
+    E = np.array([_energy(sa, hist.q[i], hist.v[i]) for i in range(hist.t.size)])
+    assert (E.max() - E.min()) / E[0] < 1e-7
+    assert counters["newton"] / 3000 <= 3.0  # Newton converges in 2–3 iterations
+
+
+def test_V14_energy_balance_damped_joint_model():
+    """E(t) - E(0) = -W_dissipated (trapezoidal quadrature of the damper power)."""
+    sa = system_arrays(joint_line(c1=5e3, c2=3e3, c_beta=2e4))
+    q0, v0 = _state4()
+    dt = 5e-5
+    hist, _ = march(sa, q0, v0, dt, 4000, record_every=1)
+    E = np.array([_energy(sa, hist.q[i], hist.v[i]) for i in range(hist.t.size)])
+    # dissipated power: sum c (relative rate)^2 from the damping part of 'rest'
+    P = np.zeros(hist.t.size)
+    for i in range(hist.t.size):
+        _, rv, *_ = _rest(sa, hist.q[i], hist.v[i])
+        sa0 = system_arrays(joint_line())
+        _, rv0, *_ = _rest(sa0, hist.q[i], hist.v[i])
+        P[i] = (rv - rv0) @ hist.v[i]
+    W = np.concatenate([[0.0], np.cumsum(0.5 * (P[1:] + P[:-1]) * dt)])
+    assert np.abs(E - E[0] + W).max() / E[0] < 1e-6
+
+
+def _radau_reference(sa, q0, v0, t_end):
+    n = q0.size
+
+    def rhs(_t, y):
+        q, v = y[:n], y[n:]
+        M, rest, *_ = _rest(sa, q, v)
+        return np.concatenate([v, np.linalg.solve(M, -rest)])
+
+    sol = solve_ivp(rhs, (0.0, t_end), np.concatenate([q0, v0]), method="Radau", rtol=1e-10,
+                    atol=1e-12, dense_output=True)
+    assert sol.success
+    return sol
+
+
+def test_V15_second_order_convergence_against_radau():
+    """Moving beta, spider inertia, velocity-squared terms: error ratio ~4 per halving of dt."""
+    sa = system_arrays(joint_line(c1=2e3, c2=2e3))
+    q0, v0 = _state4()
+    t_end = 0.06
+    sol = _radau_reference(sa, q0, v0, t_end)
+    errors = []
+    for dt in (2e-4, 1e-4, 5e-5):
+        nsteps = round(t_end / dt)
+        hist, _ = march(sa, q0, v0, dt, nsteps)
+        ref = sol.sol(hist.t)[: q0.size].T
+        # driven-shaft torque error, normalised by its peak (theory.md §3.5)
+        errors.append(np.abs(hist.q - ref).max())
+    r1, r2 = errors[0] / errors[1], errors[1] / errors[2]
+    assert 3.7 < r1 < 4.3 and 3.7 < r2 < 4.3, errors
+
+
+def test_V16_staggered_equals_monolithic():
+    sa = system_arrays(joint_line(c1=2e3, c2=2e3, c_beta=1e4))
+    q0, v0 = _state4()
+    mono, _ = march(sa, q0, v0, 1e-4, 3000, coupling="monolithic")
+    stag, cnt = march(sa, q0, v0, 1e-4, 3000, coupling="staggered", coupling_tol=1e-9)
+    assert np.abs(mono.q - stag.q).max() <= 1e-8
+    assert cnt["coupling"] / 3000 < 4.0
+
+
+# ---------------------------------------------------------------------------------------------------
+# V8 symmetry, V9 forced second-order response
+
+
+def test_V8_response_invariant_under_beta_sign():
+    """F depends on cos(beta) only: a fixed joint at +beta and -beta gives identical torques."""
+    q0 = np.array([0.0, 0.001, 0.002])
+    v0 = np.array([20.0, 20.0, 21.0])
+    out = []
+    for b in (math.radians(6.0), -math.radians(6.0)):
+        sa = system_arrays(joint_line(beta0=b, dynamic=False, c1=2e3, c2=2e3))
+        hist, _ = march(sa, q0, v0, 1e-4, 1500)
+        out.append(hist.spring_torque)
+    assert np.abs(out[0] - out[1]).max() <= 1e-8 * np.abs(out[0]).max()
+
+
+def test_V9_forced_second_order_joint_response():
+    """Rotor behind a joint driven at constant speed: twist amplitude 4 r Omega^2 / sqrt((w0^2 - 4 Omega^2)^2
+    + (4 zeta w0 Omega)^2), r = tan^2(beta/2) (theory.md §2.6; exact for the first harmonic here)."""
+    beta = math.radians(8.0)
+    J, w0, zeta = 10.0, 2 * math.pi * 20.0, 0.05
+    k = J * w0**2
+    c = 2 * zeta * w0 * J
+    Omega = 0.3 * w0
+    line = joint_chain_line(beta, J, k, c, Omega)
+    sa = system_arrays(line)
+    dt = (2 * math.pi / w0) / 400
+    n_settle = int(40 / (zeta * w0) / dt)  # ~40 decay time constants
+    hist, _ = march(sa, np.zeros(2), np.array([Omega, Omega]), dt, n_settle, record_every=1)
+    last = hist.t > hist.t[-1] - 4 * math.pi / Omega
+    twist = hist.spring_torque[last, 0] / k
+    amp = 0.5 * (twist.max() - twist.min())
+    r = math.tan(beta / 2) ** 2
+    expected = 4 * r * Omega**2 / math.sqrt((w0**2 - 4 * Omega**2) ** 2 + (4 * zeta * w0 * Omega) ** 2)
+    assert amp == pytest.approx(expected, rel=0.01)
+
+
+# ---------------------------------------------------------------------------------------------------
+# failure is typed, never NaN
+
+
+def test_stalled_propeller_raises_stall_error_with_location():
+    from shaftcheck.errors import StallError
+    from shaftcheck.solver.run import OperatingPoint, SolverSettings, ice_batch, steady_state
+
+    speed = 200 * RPM
+    line = joint_line(dynamic=False, control="speed", kp=2e4, ki=1e5, q0=2e4, speed=speed, c1=5e3, c2=5e3,
+                      max_torque=2.5e4)
+    sa = system_arrays(line)
+    op = OperatingPoint(speed, 2e4, 2e4, speed, np.array([speed, speed, speed]))
+    st = SolverSettings(dt=2e-4, settle_revolutions=3, tail_revolutions=0.5, torque_scale=1e5)
+    steady = steady_state(sa, op, st, np.array([0.0, math.pi / 2]))
+    # an ice torque far above the motor's 25 kN*m limit for 10 revolutions stalls the line
+    phi = np.linspace(0.0, 20 * math.pi, 20001)
+    ice = IceInput(phi[1] - phi[0], np.full(phi.size, 3e5), np.zeros(phi.size), np.zeros(phi.size))
+    with pytest.raises(StallError) as err:
+        ice_batch(sa, op, st, steady, ice)
+    assert "phase" in str(err.value) and "t =" in str(err.value)
