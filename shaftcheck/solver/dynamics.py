@@ -63,6 +63,7 @@ from shaftcheck.solver.system import (
     L_KI,
     L_KP,
     L_MOTOR_BODY,
+    L_PHASE_BODY,
     L_PROP_BODY,
     L_Q0,
     L_TFF,
@@ -72,6 +73,9 @@ from shaftcheck.solver.system import (
 )
 
 _jit = njit(cache=True, fastmath=False, nogil=True)
+
+N_EXTRAS = 12
+X_MOTOR_T, X_Z, X_E, X_ICE, X_BEND, X_HYDRO, X_SAT, X_W_MOTOR, X_W_PROP, X_TH_PROP, X_TH_REF, X_W_REF = range(12)
 
 F_nb = _jit(_joints.output_angle)
 R_nb = _jit(_joints.speed_ratio)
@@ -277,28 +281,30 @@ def assemble(
     Kq = np.zeros((n, n))
     Cv = np.zeros((n, n))
     spring_T = np.zeros(ns)
-    extras = np.zeros(7)
+    extras = np.zeros(N_EXTRAS)
 
     # --- holonomic bodies: inertia, velocity-squared term, absolute damping -----------------------
+    Hvb = np.zeros((nb, K))  # (H_b q')_local, reused by the springs below
+    omb = np.zeros(nb)
     for b in range(nb):
         J = body_f[b, B_J]
         cab = body_f[b, B_CABS]
         om = _local_dot(idx[b], g[b], v)
+        omb[b] = om
         acc = _local_dot(idx[b], g[b], a)
-        # Hq' (local) and q'^T H q'
-        Hv = np.zeros(K)
-        Ha = np.zeros(K)
-        for k in range(K):
-            for m in range(K):
-                cm = idx[b, m]
-                if cm >= 0:
-                    Hv[k] += H[b, k, m] * v[cm]
-                    Ha[k] += H[b, k, m] * a[cm]
+        dependent = body_i[b, B_KIND] != KIND_INDEPENDENT
         vHv = 0.0
-        for k in range(K):
-            ck = idx[b, k]
-            if ck >= 0:
-                vHv += v[ck] * Hv[k]
+        if dependent:
+            for k in range(K):
+                hv = 0.0
+                for m in range(K):
+                    cm = idx[b, m]
+                    if cm >= 0:
+                        hv += H[b, k, m] * v[cm]
+                Hvb[b, k] = hv
+                ck = idx[b, k]
+                if ck >= 0:
+                    vHv += v[ck] * hv
         for k in range(K):
             ck = idx[b, k]
             if ck < 0:
@@ -310,14 +316,33 @@ def assemble(
                     continue
                 M[ck, cm] += J * g[b, k] * g[b, m]
                 if want_tangent:
-                    # d(M a)/dq for J g (g.a): J (H (g.a) + g (H a)^T)
-                    Kq[ck, cm] += J * (H[b, k, m] * acc + g[b, k] * Ha[m])
-                    # d(J g vHv)/dv = 2 J g (H v)^T
-                    Cv[ck, cm] += 2.0 * J * g[b, k] * Hv[m] + cab * g[b, k] * g[b, m]
-                    # d(cab om g)/dq = cab (g (H v)^T + om H)
-                    Kq[ck, cm] += cab * (g[b, k] * Hv[m] + om * H[b, k, m])
+                    Cv[ck, cm] += cab * g[b, k] * g[b, m]
+                    if dependent:
+                        ha = 0.0
+                        for l2 in range(K):
+                            cl = idx[b, l2]
+                            if cl >= 0:
+                                ha += H[b, m, l2] * a[cl]
+                        # d(M a)/dq for J g (g.a): J (H (g.a) + g (H a)^T)
+                        Kq[ck, cm] += J * (H[b, k, m] * acc + g[b, k] * ha)
+                        # d(J g vHv)/dv = 2 J g (H v)^T
+                        Cv[ck, cm] += 2.0 * J * g[b, k] * Hvb[b, m]
+                        # d(cab om g)/dq = cab (g (H v)^T + om H)
+                        Kq[ck, cm] += cab * (g[b, k] * Hvb[b, m] + om * H[b, k, m])
 
     # --- spiders (quasi-velocities) and tilt inertia/stiffness/damping of moving joints -------------
+    L = K + 1
+    loc = np.empty(L, dtype=np.int64)
+    gin = np.zeros(L)
+    Hin = np.zeros((L, L))
+    eb = np.zeros(L)
+    W = np.zeros((L, L))
+    vl = np.zeros(L)
+    al = np.zeros(L)
+    w = np.zeros(L)
+    Wv = np.zeros(L)
+    WTv = np.zeros(L)
+    WTa = np.zeros(L)
     for j in range(nj):
         s = joint_i[j, J_IN]
         psi = joint_f[j, J_PSI]
@@ -328,7 +353,6 @@ def assemble(
         coef = spider_coef_nb(x, bet)
         dcoef = spider_dcoef_nb(x, bet)
         # local slots: the input body's dependencies plus bc
-        loc = np.empty(K + 1, dtype=np.int64)
         for k in range(K):
             loc[k] = idx[s, k]
         loc[K] = -1
@@ -340,17 +364,19 @@ def assemble(
             if kb < 0:
                 kb = K
                 loc[K] = bc
-        L = K + 1
-        gin = np.zeros(L)
+        gin[:] = 0.0
+        Hin[:, :] = 0.0
+        eb[:] = 0.0
         for k in range(K):
             gin[k] = g[s, k]
-        Hin = np.zeros((L, L))
         for k in range(K):
             for m in range(K):
                 Hin[k, m] = H[s, k, m]
-        eb = np.zeros(L)
         if kb >= 0:
             eb[kb] = 1.0
+        for i in range(L):
+            vl[i] = v[loc[i]] if loc[i] >= 0 else 0.0
+            al[i] = a[loc[i]] if loc[i] >= 0 else 0.0
         for arm in range(3):
             Iarm = I3v[arm]
             if Iarm == 0.0:
@@ -363,31 +389,30 @@ def assemble(
                 da_x, da_b, db_x, db_b = dcoef[4], dcoef[5], 0.0, 0.0
             else:
                 da_x, da_b, db_x, db_b = dcoef[6], dcoef[7], 0.0, 0.0
-            w = ac * gin + bcf * eb
-            # W[i, j] = d w_i / d q_j
-            dadq = da_x * gin + da_b * eb
-            dbdq = db_x * gin + db_b * eb
-            W = np.zeros((L, L))
-            for i in range(L):
-                for jj in range(L):
-                    W[i, jj] = dadq[jj] * gin[i] + ac * Hin[i, jj] + dbdq[jj] * eb[i]
-            vl = np.zeros(L)
-            al = np.zeros(L)
-            for i in range(L):
-                if loc[i] >= 0:
-                    vl[i] = v[loc[i]]
-                    al[i] = a[loc[i]]
             u = 0.0
             wa = 0.0
             for i in range(L):
+                w[i] = ac * gin[i] + bcf * eb[i]
                 u += w[i] * vl[i]
                 wa += w[i] * al[i]
-            Wv = W @ vl
-            WTv = W.T @ vl
-            WTa = W.T @ al
+            for jj in range(L):
+                dadq_j = da_x * gin[jj] + da_b * eb[jj]
+                dbdq_j = db_x * gin[jj] + db_b * eb[jj]
+                for i in range(L):
+                    W[i, jj] = dadq_j * gin[i] + ac * Hin[i, jj] + dbdq_j * eb[i]
             vWv = 0.0
             for i in range(L):
-                vWv += vl[i] * Wv[i]
+                wv = 0.0
+                wtv = 0.0
+                wta = 0.0
+                for jj in range(L):
+                    wv += W[i, jj] * vl[jj]
+                    wtv += W[jj, i] * vl[jj]
+                    wta += W[jj, i] * al[jj]
+                Wv[i] = wv
+                WTv[i] = wtv
+                WTa[i] = wta
+                vWv += vl[i] * wv
             for i in range(L):
                 ci = loc[i]
                 if ci < 0:
@@ -413,64 +438,47 @@ def assemble(
                 Cv[bc, bc] += cbeta
 
     # --- springs and relative dampers ----------------------------------------------------------
+    # T = k (th_a - th_b) + c (w_a - w_b); generalized force T d with d = g_a - g_b (scattered per
+    # side, no merging of the index sets); tangent d (k d + c (Hd q'))^T + T Hd, Hd = H_a - H_b
     for e in range(ns):
         ba = spring_i[e, 0]
         bb = spring_i[e, 1]
         k_s = spring_f[e, 0]
         c_s = spring_f[e, 1]
-        # merge the two sparse gradients into one local list
-        loc = -np.ones(2 * K, dtype=np.int64)
-        dl = np.zeros(2 * K)
-        Hd = np.zeros((2 * K, 2 * K))
-        nl = 0
-        pos_a = np.empty(K, dtype=np.int64)
-        pos_b = np.empty(K, dtype=np.int64)
-        for side in range(2):
-            bdy = ba if side == 0 else bb
-            for k in range(K):
-                c = idx[bdy, k]
-                p = -1
-                if c >= 0:
-                    for t in range(nl):
-                        if loc[t] == c:
-                            p = t
-                    if p < 0:
-                        p = nl
-                        loc[nl] = c
-                        nl += 1
-                if side == 0:
-                    pos_a[k] = p
-                else:
-                    pos_b[k] = p
-        for k in range(K):
-            if pos_a[k] >= 0:
-                dl[pos_a[k]] += g[ba, k]
-            if pos_b[k] >= 0:
-                dl[pos_b[k]] -= g[bb, k]
-        if want_tangent:
-            for k in range(K):
-                for m in range(K):
-                    if pos_a[k] >= 0 and pos_a[m] >= 0:
-                        Hd[pos_a[k], pos_a[m]] += H[ba, k, m]
-                    if pos_b[k] >= 0 and pos_b[m] >= 0:
-                        Hd[pos_b[k], pos_b[m]] -= H[bb, k, m]
-        twist = th[ba] - th[bb]
-        rate = 0.0
-        for t in range(nl):
-            rate += dl[t] * v[loc[t]]
-        T = k_s * twist + c_s * rate
+        T = k_s * (th[ba] - th[bb]) + c_s * (omb[ba] - omb[bb])
         spring_T[e] = T
-        for t in range(nl):
-            rest[loc[t]] += T * dl[t]
+        for k in range(K):
+            ca = idx[ba, k]
+            if ca >= 0:
+                rest[ca] += T * g[ba, k]
+            cb = idx[bb, k]
+            if cb >= 0:
+                rest[cb] -= T * g[bb, k]
         if want_tangent:
-            Hdv = np.zeros(nl)
-            for t in range(nl):
-                for u2 in range(nl):
-                    Hdv[t] += Hd[t, u2] * v[loc[u2]]
-            for t in range(nl):
-                for u2 in range(nl):
-                    Kq[loc[t], loc[u2]] += dl[t] * (k_s * dl[u2] + c_s * Hdv[u2]) + T * Hd[t, u2]
-                    Cv[loc[t], loc[u2]] += c_s * dl[t] * dl[u2]
+            for side_r in range(2):
+                br = ba if side_r == 0 else bb
+                sr = 1.0 if side_r == 0 else -1.0
+                for k in range(K):
+                    cr = idx[br, k]
+                    if cr < 0:
+                        continue
+                    dr = sr * g[br, k]
+                    for side_c in range(2):
+                        bc2 = ba if side_c == 0 else bb
+                        sc = 1.0 if side_c == 0 else -1.0
+                        for m in range(K):
+                            cc = idx[bc2, m]
+                            if cc < 0:
+                                continue
+                            dc = sc * g[bc2, m]
+                            hdv = sc * Hvb[bc2, m]
+                            Kq[cr, cc] += dr * (k_s * dc + c_s * hdv)
+                            Cv[cr, cc] += c_s * dr * dc
+                    # T * Hd: only within one side
+                    for m in range(K):
+                        cm = idx[br, m]
+                        if cm >= 0:
+                            Kq[cr, cm] += T * sr * H[br, k, m]
 
     # --- global (modal / Rayleigh) damping on the coordinates --------------------------------------
     if Cg.shape[0] == n:
@@ -553,6 +561,12 @@ def assemble(
     extras[3] = Qi
     extras[4] = My
     extras[5] = Qh
+    extras[7] = w_m
+    extras[8] = w_p
+    extras[9] = th[pb]
+    rb = load_i[L_PHASE_BODY]
+    extras[10] = th[rb]
+    extras[11] = omb[rb]
     return M, rest, Kq, Cv, spring_T, extras
 
 

@@ -27,7 +27,17 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from shaftcheck.solver.dynamics import assemble, body_jets
+from shaftcheck.solver.dynamics import (
+    N_EXTRAS,
+    X_MOTOR_T,
+    X_TH_PROP,
+    X_TH_REF,
+    X_W_MOTOR,
+    X_W_PROP,
+    X_W_REF,
+    assemble,
+    body_jets,
+)
 from shaftcheck.solver.system import J_BCOORD, L_PHASE_BODY, L_PROP_BODY
 
 _jit = njit(cache=True, nogil=True)
@@ -47,13 +57,54 @@ BETA_MAX = np.pi / 4.0
 
 
 @_jit
+def solve_small(A, b):
+    """Solve A x = b by Gaussian elimination with partial pivoting (A, b overwritten; returns x).
+
+    For the few-coordinate systems of a shaft line this is several times faster than a LAPACK call
+    from compiled code. A zero pivot returns non-finite values, which the caller treats as failure."""
+    n = b.size
+    for k in range(n):
+        p = k
+        amax = abs(A[k, k])
+        for i in range(k + 1, n):
+            if abs(A[i, k]) > amax:
+                amax = abs(A[i, k])
+                p = i
+        if p != k:
+            for j in range(n):
+                tmp = A[k, j]
+                A[k, j] = A[p, j]
+                A[p, j] = tmp
+            tmp = b[k]
+            b[k] = b[p]
+            b[p] = tmp
+        piv = A[k, k]
+        for i in range(k + 1, n):
+            f = A[i, k] / piv
+            if f != 0.0:
+                for j in range(k + 1, n):
+                    A[i, j] -= f * A[k, j]
+                b[i] -= f * b[k]
+    x = np.empty(n)
+    for i in range(n - 1, -1, -1):
+        acc = b[i]
+        for j in range(i + 1, n):
+            acc -= A[i, j] * x[j]
+        x[i] = acc / A[i, i]
+    return x
+
+
+@_jit
 def _newton(
     q, q_n, v_n, a_n, dt, free, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
     tol_q, tol_r, max_iter, ice_w, t_new,
 ):
     """Newton iterations on the coordinates where ``free`` is True; q is updated in place.
 
-    Returns (iterations, converged, last residual norm)."""
+    Returns (iterations, converged, last residual norm, spring torques, extras). The torques and
+    extras are those of the last evaluation, i.e. at q before the final increment (<= tol_q), which
+    changes a spring torque by at most k * tol_q (1e-4 N*m for k = 1 MN*m/rad, tol_q = 1e-10 rad):
+    saving the extra evaluation per step is worth that."""
     body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm = sysargs
     n = q.size
     nf = 0
@@ -69,27 +120,30 @@ def _newton(
     c0 = 4.0 / (dt * dt)
     c1 = 2.0 / dt
     rnorm = np.inf
+    rs = np.empty(nf)
+    Ks = np.empty((nf, nf))
     for it in range(max_iter):
         a = c0 * (q - q_n) - 4.0 / dt * v_n - a_n
         v = v_n + 0.5 * dt * (a_n + a)
-        M, rest, Kq, Cv, _, _ = assemble(
+        M, rest, Kq, Cv, sT, ex = assemble(
             q, v, a, body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm,
             ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n, dt, True, ice_w, t_new,
         )
-        r = M @ a + rest
-        KT = c0 * M + c1 * Cv + Kq
-        rs = np.empty(nf)
-        Ks = np.empty((nf, nf))
         rnorm = 0.0
         for ii in range(nf):
-            rs[ii] = -r[sel[ii]]
-            if abs(rs[ii]) > rnorm:
-                rnorm = abs(rs[ii])
+            i = sel[ii]
+            ri = rest[i]
+            for j in range(n):
+                ri += M[i, j] * a[j]
+            rs[ii] = -ri
+            if abs(ri) > rnorm:
+                rnorm = abs(ri)
             for jj in range(nf):
-                Ks[ii, jj] = KT[sel[ii], sel[jj]]
+                j = sel[jj]
+                Ks[ii, jj] = c0 * M[i, j] + c1 * Cv[i, j] + Kq[i, j]
         if not np.isfinite(rnorm):
-            return it + 1, False, rnorm
-        dq = np.linalg.solve(Ks, rs)
+            return it + 1, False, rnorm, sT, ex
+        dq = solve_small(Ks, rs)
         dmax = 0.0
         qmax = 0.0
         for ii in range(nf):
@@ -101,10 +155,10 @@ def _newton(
         # unwrapped angles grow with time: an increment below a few ulps of |q| is round-off
         floor = 8.0 * 2.220446049250313e-16 * (1.0 + qmax)
         if dmax <= max(tol_q, floor) and rnorm <= tol_r:
-            return it + 1, True, rnorm
+            return it + 1, True, rnorm, sT, ex
         if dmax <= floor:
-            return it + 1, True, rnorm
-    return max_iter, False, rnorm
+            return it + 1, True, rnorm, sT, ex
+    return max_iter, False, rnorm, sT, ex
 
 
 @_jit
@@ -126,11 +180,13 @@ def newmark_step(
     iters = 0
     citers = 0
     status = 0
+    spring_T = np.zeros(spring_i.shape[0])
+    extras = np.zeros(N_EXTRAS)
     if coupling == COUPLING_MONOLITHIC or not has_beta:
         free = np.empty(n, dtype=np.bool_)
         for i in range(n):
             free[i] = not fixed[i]
-        it, ok, _ = _newton(
+        it, ok, _, spring_T, extras = _newton(
             q, q_n, v_n, a_n, dt, free, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
             tol_q, tol_r, max_iter, ice_w, t_new,
         )
@@ -147,7 +203,7 @@ def newmark_step(
         for k in range(max_coupling):
             citers = k + 1
             b_prev = q.copy()
-            it, ok, _ = _newton(
+            it, ok, _, spring_T, extras = _newton(
                 q, q_n, v_n, a_n, dt, free_t, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
                 tol_q, tol_r, max_iter, ice_w, t_new,
             )
@@ -155,7 +211,7 @@ def newmark_step(
             if not ok:
                 status = 1
                 break
-            it, ok, _ = _newton(
+            it, ok, _, spring_T, extras = _newton(
                 q, q_n, v_n, a_n, dt, free_b, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
                 tol_q, tol_r, max_iter, ice_w, t_new,
             )
@@ -183,10 +239,6 @@ def newmark_step(
         if fixed[i]:
             a[i] = 0.0
             v[i] = v_n[i]
-    _, _, _, _, spring_T, extras = assemble(
-        q, v, a, body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm,
-        ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n, dt, False, ice_w, t_new,
-    )
     z = extras[1]
     e = extras[2]
     return q, v, a, z, e, spring_T, extras, iters, citers, status
@@ -218,7 +270,7 @@ def consistent_acceleration(q, v, z, e, fixed, sysargs, ice, ice_dphi, ice_on, t
         rs[ii] = -rest[sel[ii]]
         for jj in range(nf):
             Ms[ii, jj] = M[sel[ii], sel[jj]]
-    sol = np.linalg.solve(Ms, rs)
+    sol = solve_small(Ms, rs)
     a = np.zeros(n)
     for ii in range(nf):
         a[sel[ii]] = sol[ii]
@@ -252,13 +304,15 @@ def _body_angle_speed(q, v, body, body_i, body_f, joint_i, joint_f):
 def integrate(
     q0, v0, a0, z0, e0, t0, dt, nsteps, fixed, beta_mask, coupling, coupling_tol, sysargs,
     ice, ice_dphi, ice_on, th_p0, psi_c, phi_end, tol_q, tol_r, max_iter, max_coupling,
-    min_prop_speed, record_every, phase_targets, ice_w=0.0,
+    min_prop_speed, record_every, phase_targets, ice_w=0.0, stop_after_targets=False,
 ):
     """March up to ``nsteps`` steps (or, when ``ice_on``, until the propeller has turned ``phi_end``
     since th_p0), tracking envelopes; optionally record histories and capture phase snapshots.
 
     phase_targets: sorted unwrapped angles of the phase-reference body at which to snapshot the state
-    (empty for none). A snapshot is taken by a shortened Newmark step that lands on the target.
+    (empty for none). A snapshot is a side branch: a shortened Newmark step from the current state that
+    lands on the target; the march itself goes on with full steps. With ``stop_after_targets`` the
+    march ends once every target has been captured.
 
     Returns a tuple:
       (q, v, a, z, e, t, steps_done, status, fail_step,
@@ -298,7 +352,7 @@ def integrate(
     hist_q = np.zeros((nrec, n))
     hist_v = np.zeros((nrec, n))
     hist_T = np.zeros((nrec, ns))
-    hist_x = np.zeros((nrec, 7))
+    hist_x = np.zeros((nrec, N_EXTRAS))
     nsnap = phase_targets.size
     snap_q = np.zeros((nsnap, n))
     snap_v = np.zeros((nsnap, n))
@@ -310,11 +364,11 @@ def integrate(
     status = ST_OK
     fail_step = -1
     rec = 0
-    # record the initial state
+    _, spring_T0, cur_ex = consistent_acceleration(
+        q, v, z, e, fixed, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, ice_w, t
+    )
+    extras0 = cur_ex
     if record_every > 0:
-        _, spring_T0, extras0 = consistent_acceleration(
-            q, v, z, e, fixed, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, ice_w, t
-        )
         hist_t[0] = t
         hist_q[0] = q
         hist_v[0] = v
@@ -323,30 +377,46 @@ def integrate(
         rec = 1
     step = 0
     while step < nsteps:
-        # snapshot: does this step cross the next phase target?
-        h = dt
-        taking_snapshot = False
-        if isnap < nsnap:
-            th_r, w_r = _body_angle_speed(q, v, rb, body_i, body_f, joint_i, joint_f)
+        # snapshots are side branches: a shortened step from the current state lands on each phase
+        # target that lies inside the coming step; the main trajectory is never altered, so it does not
+        # depend on how many phases are requested (single point == batch, bit for bit)
+        while isnap < nsnap:
+            th_r = cur_ex[X_TH_REF]
+            w_r = cur_ex[X_W_REF]
             target = phase_targets[isnap]
-            if th_r + w_r * dt >= target:
-                frac = (target - th_r) / (w_r * dt) if w_r > 0 else 1.0
-                if frac < 0.0:
-                    frac = 0.0
-                if frac > 1.0:
-                    frac = 1.0
-                h = frac * dt
-                taking_snapshot = True
-        if taking_snapshot and h < 1e-9 * dt:
-            snap_q[isnap] = q
-            snap_v[isnap] = v
-            snap_z[isnap] = z
-            snap_e[isnap] = e
-            snap_t[isnap] = t
-            th_r, _ = _body_angle_speed(q, v, rb, body_i, body_f, joint_i, joint_f)
-            snap_phase[isnap] = th_r
+            if w_r <= 0.0 or th_r + w_r * dt < target:
+                break
+            frac = (target - th_r) / (w_r * dt)
+            if frac < 0.0:
+                frac = 0.0
+            if frac > 1.0:
+                frac = 1.0
+            if frac * dt < 1e-12:
+                sq, sv, sz, se = q.copy(), v.copy(), z, e
+                th_s = th_r
+            else:
+                sq, sv, _, sz, se, _, sx, _, _, st = newmark_step(
+                    q, v, a, z, e, frac * dt, fixed, beta_mask, coupling, coupling_tol, sysargs,
+                    ice, ice_dphi, ice_on, th_p0, psi_c, tol_q, tol_r, max_iter, max_coupling, ice_w,
+                    t + frac * dt,
+                )
+                if st != ST_OK:
+                    status = st
+                    fail_step = step
+                    break
+                th_s = sx[X_TH_REF]
+            snap_q[isnap] = sq
+            snap_v[isnap] = sv
+            snap_z[isnap] = sz
+            snap_e[isnap] = se
+            snap_t[isnap] = t + frac * dt
+            snap_phase[isnap] = th_s
             isnap += 1
-            continue
+        if status != ST_OK:
+            break
+        if stop_after_targets and nsnap > 0 and isnap == nsnap:
+            break
+        h = dt
         qn, vn, an, zn, en, sT, ex, it, cit, st = newmark_step(
             q, v, a, z, e, h, fixed, beta_mask, coupling, coupling_tol, sysargs,
             ice, ice_dphi, ice_on, th_p0, psi_c, tol_q, tol_r, max_iter, max_coupling, ice_w, t + h,
@@ -359,7 +429,7 @@ def integrate(
             status = st
             fail_step = step
             break
-        _, w_p = _body_angle_speed(qn, vn, pb, body_i, body_f, joint_i, joint_f)
+        w_p = ex[X_W_PROP]
         st = _state_checks(qn, vn, beta_mask, w_p, min_prop_speed)
         if st != ST_OK:
             status = st
@@ -374,18 +444,8 @@ def integrate(
         z = zn
         e = en
         t += h
-        if taking_snapshot:
-            snap_q[isnap] = q
-            snap_v[isnap] = v
-            snap_z[isnap] = z
-            snap_e[isnap] = e
-            snap_t[isnap] = t
-            th_r, _ = _body_angle_speed(q, v, rb, body_i, body_f, joint_i, joint_f)
-            snap_phase[isnap] = th_r
-            isnap += 1
-            # a shortened step does not count as one of the nsteps
-        else:
-            step += 1
+        step += 1
+        cur_ex = ex
         # envelopes
         for s in range(ns):
             T = sT[s]
@@ -405,25 +465,22 @@ def integrate(
                     beta_min[j] = q[bc]
         if w_p < prop_w_min:
             prop_w_min = w_p
-        _, w_m = _body_angle_speed(q, v, load_i[0], body_i, body_f, joint_i, joint_f)
+        w_m = ex[X_W_MOTOR]
         if w_m < motor_w_min:
             motor_w_min = w_m
-        if ex[0] > motor_T_max:
-            motor_T_max = ex[0]
-        if record_every > 0 and (not taking_snapshot) and step % record_every == 0 and rec < nrec:
+        if ex[X_MOTOR_T] > motor_T_max:
+            motor_T_max = ex[X_MOTOR_T]
+        if record_every > 0 and step % record_every == 0 and rec < nrec:
             hist_t[rec] = t
             hist_q[rec] = q
             hist_v[rec] = v
             hist_T[rec] = sT
             hist_x[rec] = ex
             rec += 1
-        if ice_on:
-            th_p, _ = _body_angle_speed(q, v, pb, body_i, body_f, joint_i, joint_f)
-            if th_p - th_p0 >= phi_end:
-                break
+        if ice_on and ex[X_TH_PROP] - th_p0 >= phi_end:
+            break
     if ice_on and status == ST_OK and phi_end < 1e299:
-        th_p, _ = _body_angle_speed(q, v, pb, body_i, body_f, joint_i, joint_f)
-        if th_p - th_p0 < phi_end:
+        if cur_ex[X_TH_PROP] - th_p0 < phi_end:
             status = ST_STEP_LIMIT
             fail_step = step
     return (

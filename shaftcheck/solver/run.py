@@ -246,22 +246,20 @@ def steady_state(
     steps = int(res[6])
     newton = int(res[17])
     coupling = int(res[18])
-    # one reference revolution to measure periodicity and the pre-ice vibratory envelope, then one more
-    # with the snapshots
+    # two reference revolutions to measure periodicity and the pre-ice vibratory envelope, then one
+    # more with the phase snapshots (side branches; the trajectory is the same whatever the phases)
     _, th = body_speeds(q, v, sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f)
     start = math.floor(th[rb] / (2 * math.pi)) + 1
     n_rev = int(math.ceil(2 * math.pi / (w_ref_body * dt) * 1.5)) + 10
     envs = []
     for rev in range(2):
         target = np.array([(start + rev + 1) * 2 * math.pi])
-        res = nm.integrate(q, v, a, z, e, t, dt, 3 * n_rev, *common, 0, target)
+        res = nm.integrate(q, v, a, z, e, t, dt, 3 * n_rev, *common, 0, target, 0.0, True)
         _check(res, where)
         if res[R_SNAP_Q].shape[0] != 1:
             raise AnalysisError("the reference body did not complete a revolution (steady state)", where)
-        # restart exactly from the snapshot at the revolution boundary
-        q, v = res[R_SNAP_Q][0].copy(), res[R_SNAP_Q + 1][0].copy()
-        z, e, t = float(res[R_SNAP_Q + 2][0]), float(res[R_SNAP_Q + 3][0]), float(res[R_SNAP_Q + 4][0])
-        a, _, _ = nm.consistent_acceleration(q, v, z, e, fixed, args, ice_arr, ice.dphi, False, 0.0, 0.0)
+        q, v, a = res[0], res[1], res[2]
+        z, e, t = float(res[3]), float(res[4]), float(res[5])
         envs.append((res[9].copy(), res[10].copy()))
         steps += int(res[6])
         newton += int(res[17])
@@ -271,12 +269,11 @@ def steady_state(
         float(np.max(np.abs(envs[1][1] - envs[0][1]), initial=0.0)),
     )
     periodicity = change / settings.torque_scale
-    # snapshot revolution: targets are the phases within the next reference revolution
     base = (start + 2) * 2 * math.pi
-    phases = np.asarray(phases, dtype=float)
-    targets = base + np.sort(np.mod(phases, 2 * math.pi))
-    order = np.argsort(np.mod(phases, 2 * math.pi), kind="stable")
-    res = nm.integrate(q, v, a, z, e, t, dt, 3 * n_rev, *common, 0, targets)
+    phases = np.mod(np.asarray(phases, dtype=float), 2 * math.pi)
+    order = np.argsort(phases, kind="stable")
+    targets = base + phases[order]
+    res = nm.integrate(q, v, a, z, e, t, dt, 3 * n_rev, *common, 0, targets, 0.0, True)
     _check(res, where)
     if res[R_SNAP_Q].shape[0] != targets.size:
         raise AnalysisError("not every ice start phase was reached in the snapshot revolution", where)
@@ -289,7 +286,7 @@ def steady_state(
     return SteadyState(
         q=res[0], v=res[1], a=res[2], z=float(res[3]), e=float(res[4]), t=float(res[5]),
         snap_q=snap[0], snap_v=snap[1], snap_z=snap[2], snap_e=snap[3], snap_t=snap[4], snap_phase=snap[5],
-        phases=np.mod(phases, 2 * math.pi), vib_max=envs[1][0], vib_min=envs[1][1], periodicity=periodicity,
+        phases=phases, vib_max=envs[1][0], vib_min=envs[1][1], periodicity=periodicity,
         steps=steps, newton_iterations=newton, coupling_iterations=coupling,
     )
 

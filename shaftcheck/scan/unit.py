@@ -1,0 +1,154 @@
+"""One unit of work of the scan: a (case, speed, beta0) point with all its ice start phases.
+
+``run_unit`` is a pure function of (system arrays, plan, unit index, ice tables): it computes the
+periodic steady state, snapshots it at every phase and runs the ice batch. It is what the serial,
+process and Dask executors call, so results are bit-identical whatever runs it.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from shaftcheck.errors import AnalysisError, PointInfo
+from shaftcheck.scan.plan import ScanPlan
+from shaftcheck.solver.run import (
+    OperatingPoint,
+    SolverSettings,
+    SteadyState,
+    ice_batch,
+    ice_history,
+    steady_state,
+)
+from shaftcheck.solver.system import IceInput, SystemArrays
+
+
+@dataclass
+class UnitResult:
+    """Envelopes of one unit (arrays over phases [P, ...]) and its convergence evidence."""
+
+    case_index: int
+    speed_index: int
+    beta_index: int
+    ok: bool
+    error: str = ""
+    error_kind: str = ""
+    spring_max: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    spring_min: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    time_of_absmax: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    beta_max: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    beta_min: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    prop_speed_min: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    motor_speed_min: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    motor_torque_max: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    phase_actual: np.ndarray = field(default_factory=lambda: np.zeros(0))  # rad, reached ice start phase
+    vib_max: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    vib_min: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    dt: float = 0.0
+    periodicity: float = 0.0
+    newton_per_step: float = 0.0
+    coupling_max: int = 0
+    steps: int = 0
+    seconds: float = 0.0
+
+    ARRAYS = (
+        "spring_max", "spring_min", "time_of_absmax", "beta_max", "beta_min", "prop_speed_min",
+        "motor_speed_min", "motor_torque_max", "phase_actual", "vib_max", "vib_min",
+    )
+    SCALARS = ("dt", "periodicity", "newton_per_step", "coupling_max", "steps", "seconds")
+
+    def to_arrays(self) -> dict[str, Any]:
+        d: dict[str, Any] = {k: getattr(self, k) for k in self.ARRAYS}
+        meta = {
+            "case_index": self.case_index, "speed_index": self.speed_index, "beta_index": self.beta_index,
+            "ok": self.ok, "error": self.error, "error_kind": self.error_kind,
+            **{k: getattr(self, k) for k in self.SCALARS},
+        }
+        d["meta"] = meta
+        return d
+
+    @staticmethod
+    def from_arrays(d: dict[str, Any]) -> UnitResult:
+        meta = d["meta"]
+        u = UnitResult(
+            case_index=int(meta["case_index"]), speed_index=int(meta["speed_index"]),
+            beta_index=int(meta["beta_index"]), ok=bool(meta["ok"]), error=str(meta["error"]),
+            error_kind=str(meta["error_kind"]),
+        )
+        for k in UnitResult.ARRAYS:
+            setattr(u, k, np.asarray(d[k]))
+        for k in UnitResult.SCALARS:
+            setattr(u, k, type(getattr(u, k))(meta[k]))
+        return u
+
+
+def settings_for(plan: ScanPlan, case_index: int, speed_index: int) -> SolverSettings:
+    return SolverSettings(dt=plan.dt[case_index][speed_index], **plan.settings)
+
+
+def operating_point(sysa: SystemArrays, plan: ScanPlan, speed_index: int, coord_ratios: np.ndarray) -> OperatingPoint:
+    sp = plan.speeds[speed_index]
+    return OperatingPoint(
+        motor_speed=sp.motor_speed, feedforward_torque=sp.feedforward_torque, q0=sp.q0, w0=sp.w0,
+        coordinate_speeds=coord_ratios * sp.motor_speed,
+    )
+
+
+def where(plan: ScanPlan, c: int, s: int, b: int) -> PointInfo:
+    return PointInfo(case=plan.cases[c].case, speed_rpm=plan.speeds[s].rpm, beta0_deg=math.degrees(plan.betas[b]))
+
+
+def unit_steady_state(
+    sysa: SystemArrays, coord_ratios: np.ndarray, plan: ScanPlan, c: int, s: int, b: int,
+    phases_rad: np.ndarray,
+) -> tuple[SystemArrays, OperatingPoint, SolverSettings, SteadyState]:
+    """Steady state of unit (c, s, b) snapshotted at ``phases_rad``."""
+    nj = sysa.joint_f.shape[0]
+    sysb = sysa.with_betas(np.full(nj, plan.betas[b]))
+    op = operating_point(sysb, plan, s, coord_ratios)
+    st = settings_for(plan, c, s)
+    steady = steady_state(sysb, op, st, phases_rad, where(plan, c, s, b))
+    return sysb, op, st, steady
+
+
+def run_unit(
+    sysa: SystemArrays, coord_ratios: np.ndarray, plan: ScanPlan, unit: tuple[int, int, int], ice: IceInput
+) -> UnitResult:
+    """Compute one unit; an AnalysisError is caught and returned as a failed UnitResult (with its
+    location), so a scan reports every failure rather than stopping at the first."""
+    c, s, b = unit
+    t0 = time.perf_counter()
+    phases_rad = np.radians(np.asarray(plan.phases_deg, dtype=float))
+    try:
+        sysb, op, st, steady = unit_steady_state(sysa, coord_ratios, plan, c, s, b, phases_rad)
+        batch = ice_batch(sysb, op, st, steady, ice, where(plan, c, s, b))
+    except AnalysisError as exc:
+        return UnitResult(c, s, b, ok=False, error=str(exc), error_kind=type(exc).__name__,
+                          seconds=time.perf_counter() - t0)
+    total_steps = int(batch.steps.sum()) + steady.steps
+    newton = float(batch.newton_iterations.sum() + steady.newton_iterations)
+    rb_phase = np.mod(steady.snap_phase, 2 * math.pi)
+    return UnitResult(
+        case_index=c, speed_index=s, beta_index=b, ok=True,
+        spring_max=batch.spring_max, spring_min=batch.spring_min, time_of_absmax=batch.time_of_absmax,
+        beta_max=batch.beta_max, beta_min=batch.beta_min, prop_speed_min=batch.prop_speed_min,
+        motor_speed_min=batch.motor_speed_min, motor_torque_max=batch.motor_torque_max,
+        phase_actual=rb_phase, vib_max=steady.vib_max, vib_min=steady.vib_min, dt=st.dt,
+        periodicity=steady.periodicity, newton_per_step=newton / max(total_steps, 1),
+        coupling_max=int(batch.coupling_max.max(initial=0)), steps=total_steps,
+        seconds=time.perf_counter() - t0,
+    )
+
+
+def unit_history(
+    sysa: SystemArrays, coord_ratios: np.ndarray, plan: ScanPlan, unit: tuple[int, int, int], phase_deg: float,
+    ice: IceInput, record_every: int = 1,
+):
+    """Recompute the full time history of one phase of one unit (for plots and `simulate`)."""
+    c, s, b = unit
+    sysb, op, st, steady = unit_steady_state(sysa, coord_ratios, plan, c, s, b, np.radians([phase_deg]))
+    return ice_history(sysb, op, st, steady, 0, ice, record_every=record_every, where=where(plan, c, s, b))
