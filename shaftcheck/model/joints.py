@@ -172,3 +172,58 @@ def secondary_moment_in_plane(T_in, theta, beta):
 def offset_output_angle(theta, beta, psi):
     """Output angle of a joint whose input yoke sits at ``psi`` from the reference: F(theta+psi, beta) - psi."""
     return output_angle(theta + psi, beta) - psi
+
+
+def joint_terms(theta, beta):
+    """All joint-map quantities the solver needs, from one evaluation of the trigonometric terms.
+
+    Returns (F, R, dR/dtheta, G, dR/dbeta, dG/dbeta), identical to ``output_angle``,
+    ``speed_ratio``, ``speed_ratio_dtheta``, ``tilt_sensitivity``, ``speed_ratio_dbeta`` and
+    ``tilt_sensitivity_dbeta`` (tests/test_joints.py checks the identity).
+    """
+    s = np.sin(beta)
+    c = np.cos(beta)
+    s1 = np.sin(theta)
+    c1 = np.cos(theta)
+    ss = s * s
+    cc1 = c1 * c1
+    D = 1.0 - ss * cc1
+    D2 = D * D
+    F = theta + np.arctan2((1.0 - c) * s1 * c1, c * cc1 + s1 * s1)
+    R = c / D
+    Rt = -c * ss * 2.0 * s1 * c1 / D2
+    G = s * s1 * c1 / D
+    Rb = s * (cc1 * (1.0 + c * c) - 1.0) / D2
+    Gb = s1 * c1 * c * (D + 2.0 * ss * cc1) / D2
+    return F, R, Rt, G, Rb, Gb
+
+
+def spider_terms(theta, beta):
+    """Spider-rate coefficients and their derivatives from one evaluation of the trigonometric terms.
+
+    Returns the 6 values of ``spider_rate_coefficients`` followed by the 8 of
+    ``spider_rate_coefficient_derivatives`` (identical; tested)."""
+    s = np.sin(beta)
+    c = np.cos(beta)
+    s1 = np.sin(theta)
+    c1 = np.cos(theta)
+    D = 1.0 - s * s * c1 * c1
+    rD = np.sqrt(D)
+    D2 = D * D
+    D32 = D * rD
+    D_th = 2.0 * s * s * c1 * s1
+    D_b = -2.0 * s * c * c1 * c1
+    a1 = s * c * c1 / D
+    b1 = s1 / D
+    a2 = s * s1 / rD
+    a3 = c / rD
+    da1_dth = -s * c * (s1 * D + c1 * D_th) / D2
+    da1_db = c1 * ((c * c - s * s) * D - s * c * D_b) / D2
+    db1_dth = (c1 * D - s1 * D_th) / D2
+    db1_db = -s1 * D_b / D2
+    da2_dth = s * (c1 / rD - 0.5 * s1 * D_th / D32)
+    da2_db = c * s1 / rD - 0.5 * s * s1 * D_b / D32
+    da3_dth = -0.5 * c * D_th / D32
+    da3_db = -s / rD - 0.5 * c * D_b / D32
+    zero = 0.0 * theta
+    return (a1, b1, a2, zero, a3, zero, da1_dth, da1_db, db1_dth, db1_db, da2_dth, da2_db, da3_dth, da3_db)

@@ -72,19 +72,13 @@ from shaftcheck.solver.system import (
     MAX_DEPS,
 )
 
-_jit = njit(cache=True, fastmath=False, nogil=True)
+_jit = njit(cache=True, fastmath=False, nogil=True, error_model="numpy")
 
 N_EXTRAS = 12
 X_MOTOR_T, X_Z, X_E, X_ICE, X_BEND, X_HYDRO, X_SAT, X_W_MOTOR, X_W_PROP, X_TH_PROP, X_TH_REF, X_W_REF = range(12)
 
-F_nb = _jit(_joints.output_angle)
-R_nb = _jit(_joints.speed_ratio)
-Rth_nb = _jit(_joints.speed_ratio_dtheta)
-G_nb = _jit(_joints.tilt_sensitivity)
-Rb_nb = _jit(_joints.speed_ratio_dbeta)
-Gb_nb = _jit(_joints.tilt_sensitivity_dbeta)
-spider_coef_nb = _jit(_joints.spider_rate_coefficients)
-spider_dcoef_nb = _jit(_joints.spider_rate_coefficient_derivatives)
+joint_terms_nb = _jit(_joints.joint_terms)
+spider_terms_nb = _jit(_joints.spider_terms)
 
 
 @_jit
@@ -102,6 +96,19 @@ def body_jets(q, body_i, body_f, joint_i, joint_f):
     g = np.zeros((nb, K))
     H = np.zeros((nb, K, K))
     beta = np.zeros(nj)
+    body_jets_into(q, body_i, body_f, joint_i, joint_f, th, idx, g, H, beta)
+    return th, idx, g, H, beta
+
+
+@_jit
+def body_jets_into(q, body_i, body_f, joint_i, joint_f, th, idx, g, H, beta):
+    """``body_jets`` writing into preallocated arrays (the solver's workspace)."""
+    nb = body_i.shape[0]
+    nj = joint_i.shape[0]
+    K = MAX_DEPS
+    idx[:, :] = -1
+    g[:, :] = 0.0
+    H[:, :, :] = 0.0
     for j in range(nj):
         bc = joint_i[j, J_BCOORD]
         beta[j] = q[bc] if bc >= 0 else joint_f[j, J_BETA]
@@ -127,9 +134,8 @@ def body_jets(q, body_i, body_f, joint_i, joint_f):
             psi = joint_f[j, J_PSI]
             bet = beta[j]
             x = th[s] + psi
-            th[b] = F_nb(x, bet) - psi
-            R = R_nb(x, bet)
-            Rt = Rth_nb(x, bet)
+            Fv, R, Rt, G, Rb, Gb = joint_terms_nb(x, bet)
+            th[b] = Fv - psi
             # copy the source dependency set, then add this joint's beta coordinate if it moves
             nloc = 0
             for k in range(K):
@@ -149,15 +155,11 @@ def body_jets(q, body_i, body_f, joint_i, joint_f):
                 if kb < 0:
                     kb = nloc
                     idx[b, kb] = bc
-                G = G_nb(x, bet)
-                Rb = Rb_nb(x, bet)
-                Gb = Gb_nb(x, bet)
                 g[b, kb] += G
                 for k in range(K):
                     H[b, k, kb] += Rb * g[s, k]
                     H[b, kb, k] += Rb * g[s, k]
                 H[b, kb, kb] += Gb
-    return th, idx, g, H, beta
 
 
 @_jit
@@ -257,9 +259,40 @@ def motor_torque(w_m, th_m, z_n, e_n, dt, load_i, load_f, curve, harm):
 
 
 @_jit
+def make_workspace(n, nb, nj, ns):
+    """Scratch arrays for ``assemble_into``, allocated once per march (allocation dominates otherwise)."""
+    K = MAX_DEPS
+    L = K + 1
+    return (
+        np.zeros(nb), -np.ones((nb, K), dtype=np.int64), np.zeros((nb, K)), np.zeros((nb, K, K)), np.zeros(nj),
+        np.zeros((n, n)), np.zeros(n), np.zeros((n, n)), np.zeros((n, n)), np.zeros(ns), np.zeros(N_EXTRAS),
+        np.zeros((nb, K)), np.zeros(nb),
+        np.empty(L, dtype=np.int64), np.zeros(L), np.zeros((L, L)), np.zeros(L), np.zeros((L, L)),
+        np.zeros(L), np.zeros(L), np.zeros(L), np.zeros(L), np.zeros(L), np.zeros(L),
+        # 24..: Newton scratch (selection, a, v, residual, tangent, solution, previous q)
+        np.zeros(n, dtype=np.int64), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, n)), np.zeros(n),
+        np.zeros(n),
+    )
+
+
+@_jit
 def assemble(
     q, v, a, body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm,
     ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n, dt, want_tangent, ice_w=0.0, t_now=0.0,
+):
+    """Allocating front of ``assemble_into``; returns (M, rest, Kq, Cv, spring_T, extras)."""
+    ws = make_workspace(q.size, body_i.shape[0], joint_i.shape[0], spring_i.shape[0])
+    assemble_into(
+        q, v, a, body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm,
+        ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n, dt, want_tangent, ice_w, t_now, ws,
+    )
+    return ws[5], ws[6], ws[7], ws[8], ws[9], ws[10]
+
+
+@_jit
+def assemble_into(
+    q, v, a, body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm,
+    ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n, dt, want_tangent, ice_w, t_now, ws,
 ):
     """Mass matrix, the non-inertial residual part and (optionally) the Newton tangents.
 
@@ -275,17 +308,21 @@ def assemble(
     nj = joint_i.shape[0]
     ns = spring_i.shape[0]
     K = MAX_DEPS
-    th, idx, g, H, beta = body_jets(q, body_i, body_f, joint_i, joint_f)
-    M = np.zeros((n, n))
-    rest = np.zeros(n)
-    Kq = np.zeros((n, n))
-    Cv = np.zeros((n, n))
-    spring_T = np.zeros(ns)
-    extras = np.zeros(N_EXTRAS)
+    th, idx, g, H, beta = ws[0], ws[1], ws[2], ws[3], ws[4]
+    body_jets_into(q, body_i, body_f, joint_i, joint_f, th, idx, g, H, beta)
+    M, rest, Kq, Cv, spring_T, extras = ws[5], ws[6], ws[7], ws[8], ws[9], ws[10]
+    M[:, :] = 0.0
+    rest[:] = 0.0
+    if want_tangent:
+        Kq[:, :] = 0.0
+        Cv[:, :] = 0.0
+    spring_T[:] = 0.0
+    extras[:] = 0.0
 
     # --- holonomic bodies: inertia, velocity-squared term, absolute damping -----------------------
-    Hvb = np.zeros((nb, K))  # (H_b q')_local, reused by the springs below
-    omb = np.zeros(nb)
+    Hvb = ws[11]  # (H_b q')_local, reused by the springs below
+    omb = ws[12]
+    Hvb[:, :] = 0.0
     for b in range(nb):
         J = body_f[b, B_J]
         cab = body_f[b, B_CABS]
@@ -332,17 +369,8 @@ def assemble(
 
     # --- spiders (quasi-velocities) and tilt inertia/stiffness/damping of moving joints -------------
     L = K + 1
-    loc = np.empty(L, dtype=np.int64)
-    gin = np.zeros(L)
-    Hin = np.zeros((L, L))
-    eb = np.zeros(L)
-    W = np.zeros((L, L))
-    vl = np.zeros(L)
-    al = np.zeros(L)
-    w = np.zeros(L)
-    Wv = np.zeros(L)
-    WTv = np.zeros(L)
-    WTa = np.zeros(L)
+    loc, gin, Hin, eb, W = ws[13], ws[14], ws[15], ws[16], ws[17]
+    vl, al, w, Wv, WTv, WTa = ws[18], ws[19], ws[20], ws[21], ws[22], ws[23]
     for j in range(nj):
         s = joint_i[j, J_IN]
         psi = joint_f[j, J_PSI]
@@ -350,8 +378,9 @@ def assemble(
         x = th[s] + psi
         bc = joint_i[j, J_BCOORD]
         I3v = (joint_f[j, J_I1], joint_f[j, J_I2], joint_f[j, J_I3])
-        coef = spider_coef_nb(x, bet)
-        dcoef = spider_dcoef_nb(x, bet)
+        sp = spider_terms_nb(x, bet)
+        coef = sp[:6]
+        dcoef = sp[6:]
         # local slots: the input body's dependencies plus bc
         for k in range(K):
             loc[k] = idx[s, k]
@@ -567,7 +596,6 @@ def assemble(
     rb = load_i[L_PHASE_BODY]
     extras[10] = th[rb]
     extras[11] = omb[rb]
-    return M, rest, Kq, Cv, spring_T, extras
 
 
 @_jit

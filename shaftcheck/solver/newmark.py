@@ -36,11 +36,13 @@ from shaftcheck.solver.dynamics import (
     X_W_PROP,
     X_W_REF,
     assemble,
+    assemble_into,
     body_jets,
+    make_workspace,
 )
 from shaftcheck.solver.system import J_BCOORD, L_PHASE_BODY, L_PROP_BODY
 
-_jit = njit(cache=True, nogil=True)
+_jit = njit(cache=True, nogil=True, error_model="numpy")
 
 COUPLING_MONOLITHIC = 0
 COUPLING_STAGGERED = 1
@@ -58,11 +60,18 @@ BETA_MAX = np.pi / 4.0
 
 @_jit
 def solve_small(A, b):
-    """Solve A x = b by Gaussian elimination with partial pivoting (A, b overwritten; returns x).
+    """Solve A x = b by Gaussian elimination with partial pivoting (A, b overwritten; returns x)."""
+    x = np.empty(b.size)
+    solve_small_into(A, b, b.size, x)
+    return x
+
+
+@_jit
+def solve_small_into(A, b, n, x):
+    """Solve the leading n x n block A x = b in place (A, b overwritten, x written).
 
     For the few-coordinate systems of a shaft line this is several times faster than a LAPACK call
     from compiled code. A zero pivot returns non-finite values, which the caller treats as failure."""
-    n = b.size
     for k in range(n):
         p = k
         amax = abs(A[k, k])
@@ -85,49 +94,43 @@ def solve_small(A, b):
                 for j in range(k + 1, n):
                     A[i, j] -= f * A[k, j]
                 b[i] -= f * b[k]
-    x = np.empty(n)
     for i in range(n - 1, -1, -1):
         acc = b[i]
         for j in range(i + 1, n):
             acc -= A[i, j] * x[j]
         x[i] = acc / A[i, i]
-    return x
 
 
 @_jit
 def _newton(
     q, q_n, v_n, a_n, dt, free, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
-    tol_q, tol_r, max_iter, ice_w, t_new,
+    tol_q, tol_r, max_iter, ice_w, t_new, ws,
 ):
     """Newton iterations on the coordinates where ``free`` is True; q is updated in place.
 
-    Returns (iterations, converged, last residual norm, spring torques, extras). The torques and
-    extras are those of the last evaluation, i.e. at q before the final increment (<= tol_q), which
-    changes a spring torque by at most k * tol_q (1e-4 N*m for k = 1 MN*m/rad, tol_q = 1e-10 rad):
-    saving the extra evaluation per step is worth that."""
+    Returns (iterations, converged, last residual norm). The spring torques and extras left in the
+    workspace (ws[9], ws[10]) are those of the last evaluation, i.e. at q before the final increment
+    (<= tol_q), which changes a spring torque by at most k * tol_q (1e-4 N*m for k = 1 MN*m/rad,
+    tol_q = 1e-10 rad): saving an extra evaluation per step is worth that."""
     body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm = sysargs
     n = q.size
+    sel, a, v, rs, Ks, dq = ws[24], ws[25], ws[26], ws[27], ws[28], ws[29]
+    M, rest, Kq, Cv = ws[5], ws[6], ws[7], ws[8]
     nf = 0
     for i in range(n):
         if free[i]:
+            sel[nf] = i
             nf += 1
-    sel = np.empty(nf, dtype=np.int64)
-    c = 0
-    for i in range(n):
-        if free[i]:
-            sel[c] = i
-            c += 1
     c0 = 4.0 / (dt * dt)
     c1 = 2.0 / dt
     rnorm = np.inf
-    rs = np.empty(nf)
-    Ks = np.empty((nf, nf))
     for it in range(max_iter):
-        a = c0 * (q - q_n) - 4.0 / dt * v_n - a_n
-        v = v_n + 0.5 * dt * (a_n + a)
-        M, rest, Kq, Cv, sT, ex = assemble(
+        for i in range(n):
+            a[i] = c0 * (q[i] - q_n[i]) - 4.0 / dt * v_n[i] - a_n[i]
+            v[i] = v_n[i] + 0.5 * dt * (a_n[i] + a[i])
+        assemble_into(
             q, v, a, body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm,
-            ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n, dt, True, ice_w, t_new,
+            ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n, dt, True, ice_w, t_new, ws,
         )
         rnorm = 0.0
         for ii in range(nf):
@@ -142,8 +145,8 @@ def _newton(
                 j = sel[jj]
                 Ks[ii, jj] = c0 * M[i, j] + c1 * Cv[i, j] + Kq[i, j]
         if not np.isfinite(rnorm):
-            return it + 1, False, rnorm, sT, ex
-        dq = solve_small(Ks, rs)
+            return it + 1, False, rnorm
+        solve_small_into(Ks, rs, nf, dq)
         dmax = 0.0
         qmax = 0.0
         for ii in range(nf):
@@ -152,21 +155,25 @@ def _newton(
                 dmax = abs(dq[ii])
             if abs(q[sel[ii]]) > qmax:
                 qmax = abs(q[sel[ii]])
+        if not np.isfinite(dmax):
+            return it + 1, False, rnorm
         # unwrapped angles grow with time: an increment below a few ulps of |q| is round-off
         floor = 8.0 * 2.220446049250313e-16 * (1.0 + qmax)
         if dmax <= max(tol_q, floor) and rnorm <= tol_r:
-            return it + 1, True, rnorm, sT, ex
+            return it + 1, True, rnorm
         if dmax <= floor:
-            return it + 1, True, rnorm, sT, ex
-    return max_iter, False, rnorm, sT, ex
+            return it + 1, True, rnorm
+    return max_iter, False, rnorm
 
 
 @_jit
 def newmark_step(
     q_n, v_n, a_n, z_n, e_n, dt, fixed, beta_mask, coupling, coupling_tol, sysargs,
-    ice, ice_dphi, ice_on, th_p0, psi_c, tol_q, tol_r, max_iter, max_coupling, ice_w, t_new,
+    ice, ice_dphi, ice_on, th_p0, psi_c, tol_q, tol_r, max_iter, max_coupling, ice_w, t_new, ws,
+    free_all, free_t, free_b,
 ):
-    """One Newmark step. Returns (q, v, a, z, e, spring_T, extras, newton_iters, coupling_iters, status)."""
+    """One Newmark step. Returns (q, v, a, z, e, spring_T, extras, newton_iters, coupling_iters, status);
+    spring_T and extras are views into the workspace (valid until the next step)."""
     body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm = sysargs
     n = q_n.size
     q = q_n + dt * v_n + 0.25 * dt * dt * a_n  # predictor: constant-acceleration extrapolation (bounded)
@@ -180,40 +187,33 @@ def newmark_step(
     iters = 0
     citers = 0
     status = 0
-    spring_T = np.zeros(spring_i.shape[0])
-    extras = np.zeros(N_EXTRAS)
+    spring_T = ws[9]
+    extras = ws[10]
+    b_prev = ws[30]
     if coupling == COUPLING_MONOLITHIC or not has_beta:
-        free = np.empty(n, dtype=np.bool_)
-        for i in range(n):
-            free[i] = not fixed[i]
-        it, ok, _, spring_T, extras = _newton(
-            q, q_n, v_n, a_n, dt, free, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
-            tol_q, tol_r, max_iter, ice_w, t_new,
+        it, ok, _ = _newton(
+            q, q_n, v_n, a_n, dt, free_all, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
+            tol_q, tol_r, max_iter, ice_w, t_new, ws,
         )
         iters += it
         if not ok:
             status = 1
     else:
-        free_t = np.empty(n, dtype=np.bool_)
-        free_b = np.empty(n, dtype=np.bool_)
-        for i in range(n):
-            free_t[i] = (not fixed[i]) and (not beta_mask[i])
-            free_b[i] = (not fixed[i]) and beta_mask[i]
         converged = False
         for k in range(max_coupling):
             citers = k + 1
-            b_prev = q.copy()
-            it, ok, _, spring_T, extras = _newton(
+            b_prev[:] = q
+            it, ok, _ = _newton(
                 q, q_n, v_n, a_n, dt, free_t, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
-                tol_q, tol_r, max_iter, ice_w, t_new,
+                tol_q, tol_r, max_iter, ice_w, t_new, ws,
             )
             iters += it
             if not ok:
                 status = 1
                 break
-            it, ok, _, spring_T, extras = _newton(
+            it, ok, _ = _newton(
                 q, q_n, v_n, a_n, dt, free_b, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
-                tol_q, tol_r, max_iter, ice_w, t_new,
+                tol_q, tol_r, max_iter, ice_w, t_new, ws,
             )
             iters += it
             if not ok:
@@ -325,8 +325,15 @@ def integrate(
     n = q0.size
     ns = spring_i.shape[0]
     nj = joint_i.shape[0]
-    pb = load_i[L_PROP_BODY]
-    rb = load_i[L_PHASE_BODY]
+    ws = make_workspace(n, body_i.shape[0], nj, ns)
+    free_all = np.empty(n, dtype=np.bool_)
+    free_t = np.empty(n, dtype=np.bool_)
+    free_b = np.empty(n, dtype=np.bool_)
+    for i in range(n):
+        free_all[i] = not fixed[i]
+        free_t[i] = (not fixed[i]) and (not beta_mask[i])
+        free_b[i] = (not fixed[i]) and beta_mask[i]
+    cur_x = np.zeros(N_EXTRAS)
     q = q0.copy()
     v = v0.copy()
     a = a0.copy()
@@ -367,7 +374,9 @@ def integrate(
     _, spring_T0, cur_ex = consistent_acceleration(
         q, v, z, e, fixed, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, ice_w, t
     )
-    extras0 = cur_ex
+    cur_x[:] = cur_ex
+    cur_ex = cur_x
+    extras0 = cur_ex.copy()
     if record_every > 0:
         hist_t[0] = t
         hist_q[0] = q
@@ -398,7 +407,7 @@ def integrate(
                 sq, sv, _, sz, se, _, sx, _, _, st = newmark_step(
                     q, v, a, z, e, frac * dt, fixed, beta_mask, coupling, coupling_tol, sysargs,
                     ice, ice_dphi, ice_on, th_p0, psi_c, tol_q, tol_r, max_iter, max_coupling, ice_w,
-                    t + frac * dt,
+                    t + frac * dt, ws, free_all, free_t, free_b,
                 )
                 if st != ST_OK:
                     status = st
@@ -420,6 +429,7 @@ def integrate(
         qn, vn, an, zn, en, sT, ex, it, cit, st = newmark_step(
             q, v, a, z, e, h, fixed, beta_mask, coupling, coupling_tol, sysargs,
             ice, ice_dphi, ice_on, th_p0, psi_c, tol_q, tol_r, max_iter, max_coupling, ice_w, t + h,
+            ws, free_all, free_t, free_b,
         )
         newton_total += it
         coupling_total += cit
@@ -445,7 +455,7 @@ def integrate(
         e = en
         t += h
         step += 1
-        cur_ex = ex
+        cur_x[:] = ex
         # envelopes
         for s in range(ns):
             T = sT[s]
