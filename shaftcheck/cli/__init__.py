@@ -43,7 +43,8 @@ _COMMAND_MODULES = (
     "shaftcheck.cli.rules_cmds",  # rules, excitation
     "shaftcheck.cli.model_cmds",  # modes
     "shaftcheck.cli.solver_cmds",  # simulate
-    "shaftcheck.cli.run_cmds",  # run, report, diff
+    "shaftcheck.cli.run_cmds",  # run, diff
+    "shaftcheck.cli.report_cmds",  # report
 )
 
 for _mod in _COMMAND_MODULES:

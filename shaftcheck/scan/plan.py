@@ -55,6 +55,7 @@ class CasePlan:
     trains: int
     train_shift: float  # rad
     blades: int
+    milling: dict[str, Any] = field(default_factory=dict)  # the excitation stage's full parameter record
 
 
 @dataclass

@@ -46,6 +46,8 @@ class UnitResult:
     motor_speed_min: np.ndarray = field(default_factory=lambda: np.zeros(0))
     motor_torque_max: np.ndarray = field(default_factory=lambda: np.zeros(0))
     phase_actual: np.ndarray = field(default_factory=lambda: np.zeros(0))  # rad, reached ice start phase
+    stalled: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    stall_time: np.ndarray = field(default_factory=lambda: np.zeros(0))
     vib_max: np.ndarray = field(default_factory=lambda: np.zeros(0))
     vib_min: np.ndarray = field(default_factory=lambda: np.zeros(0))
     dt: float = 0.0
@@ -57,7 +59,7 @@ class UnitResult:
 
     ARRAYS = (
         "spring_max", "spring_min", "time_of_absmax", "beta_max", "beta_min", "prop_speed_min",
-        "motor_speed_min", "motor_torque_max", "phase_actual", "vib_max", "vib_min",
+        "motor_speed_min", "motor_torque_max", "phase_actual", "stalled", "stall_time", "vib_max", "vib_min",
     )
     SCALARS = ("dt", "periodicity", "newton_per_step", "coupling_max", "steps", "seconds")
 
@@ -137,7 +139,7 @@ def run_unit(
         spring_max=batch.spring_max, spring_min=batch.spring_min, time_of_absmax=batch.time_of_absmax,
         beta_max=batch.beta_max, beta_min=batch.beta_min, prop_speed_min=batch.prop_speed_min,
         motor_speed_min=batch.motor_speed_min, motor_torque_max=batch.motor_torque_max,
-        phase_actual=rb_phase, vib_max=steady.vib_max, vib_min=steady.vib_min, dt=st.dt,
+        phase_actual=rb_phase, stalled=batch.stalled, stall_time=batch.stall_time, vib_max=steady.vib_max, vib_min=steady.vib_min, dt=st.dt,
         periodicity=steady.periodicity, newton_per_step=newton / max(total_steps, 1),
         coupling_max=int(batch.coupling_max.max(initial=0)), steps=total_steps,
         seconds=time.perf_counter() - t0,

@@ -19,7 +19,8 @@ Coordinates flagged in ``fixed`` are prescribed (a prime mover at fixed speed): 
 
 Status codes returned by the kernels (turned into typed errors by shaftcheck.solver.run):
 0 ok, 1 Newton not converged, 2 coupling not converged, 3 propeller speed reversal/stall,
-4 inclination out of range, 5 non-finite state, 6 step limit reached before the sequence ended.
+4 inclination out of range, 5 non-finite state, 6 step limit reached before the sequence ended,
+7 the ice stalled the propeller (not a failure: the envelopes up to standstill are kept).
 """
 
 from __future__ import annotations
@@ -54,6 +55,7 @@ ST_STALL = 3
 ST_BETA_RANGE = 4
 ST_NONFINITE = 5
 ST_STEP_LIMIT = 6
+ST_STALLED = 7  # not a failure: the ice sequence stalled the propeller; envelopes up to standstill
 
 BETA_MAX = np.pi / 4.0
 
@@ -441,7 +443,12 @@ def integrate(
             break
         w_p = ex[X_W_PROP]
         st = _state_checks(qn, vn, beta_mask, w_p, min_prop_speed)
-        if st != ST_OK:
+        stalled_now = False
+        if st == ST_STALL and ice_on and phi_end < 1e299:
+            # the rules: "if a speed drop occurs down to stand still ... the maximum occurring torque
+            # during the speed drop process has to be taken": keep this step's envelope and end here
+            stalled_now = True
+        elif st != ST_OK:
             status = st
             fail_step = step
             q = qn
@@ -487,6 +494,10 @@ def integrate(
             hist_T[rec] = sT
             hist_x[rec] = ex
             rec += 1
+        if stalled_now:
+            status = ST_STALLED
+            fail_step = step
+            break
         if ice_on and ex[X_TH_PROP] - th_p0 >= phi_end:
             break
     if ice_on and status == ST_OK and phi_end < 1e299:

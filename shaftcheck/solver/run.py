@@ -115,6 +115,8 @@ class BatchResult:
     newton_iterations: np.ndarray
     coupling_max: np.ndarray
     steps: np.ndarray
+    stalled: np.ndarray  # bool per phase: the propeller reached standstill during the sequence
+    stall_time: np.ndarray  # s after the first impact (0 where not stalled)
 
 
 @dataclass
@@ -130,6 +132,7 @@ class History:
     bending_moment: np.ndarray
     hydro_torque: np.ndarray
     body_speed: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    stalled: bool = False
 
 
 def _fixed_mask(sysa: SystemArrays) -> np.ndarray:
@@ -293,7 +296,7 @@ def steady_state(
 
 def _check(res: tuple, where: PointInfo | None, t_offset: float = 0.0) -> None:
     status = int(res[7])
-    if status != nm.ST_OK:
+    if status not in (nm.ST_OK, nm.ST_STALLED):
         _raise_status(status, float(res[5]) + t_offset, int(res[8]), where)
 
 
@@ -319,7 +322,8 @@ def ice_batch(
         ice.dphi, phi_end, tq, tr, settings.max_newton, settings.max_coupling, settings.min_prop_speed,
     )
     status = out[8]
-    bad = np.flatnonzero(status != nm.ST_OK)
+    stalled = status == nm.ST_STALLED
+    bad = np.flatnonzero((status != nm.ST_OK) & ~stalled)
     if bad.size:
         p = int(bad[0])
         info = where or PointInfo()
@@ -329,6 +333,7 @@ def ice_batch(
         phases=steady.phases.copy(), spring_max=out[0], spring_min=out[1], time_of_absmax=out[2],
         beta_max=out[3], beta_min=out[4], prop_speed_min=out[5], motor_speed_min=out[6],
         motor_torque_max=out[7], newton_iterations=out[10], coupling_max=out[11], steps=out[12],
+        stalled=stalled, stall_time=np.where(stalled, out[9], 0.0),
     )
 
 
@@ -370,6 +375,7 @@ def ice_history(
         settings.max_newton, settings.max_coupling, settings.min_prop_speed, record_every, np.zeros(0),
     )
     _check(res, where)
+    stalled = int(res[7]) == nm.ST_STALLED
     hq, hv = res[21], res[22]
     speeds = np.zeros((hq.shape[0], sysa.body_i.shape[0]))
     for i in range(hq.shape[0]):
@@ -377,7 +383,7 @@ def ice_history(
     hx = res[24]
     return History(
         t=res[20], q=hq, v=hv, spring_torque=res[23], motor_torque=hx[:, 0], ice_torque=hx[:, 3],
-        bending_moment=hx[:, 4], hydro_torque=hx[:, 5], body_speed=speeds,
+        bending_moment=hx[:, 4], hydro_torque=hx[:, 5], body_speed=speeds, stalled=stalled,
     )
 
 

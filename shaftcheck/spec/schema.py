@@ -1,25 +1,43 @@
 """The vessel.yaml data model (schema 1), as pydantic v2 models.
 
-Every quantity is stored as a float in SI units (rad, rad/s, W, N*m, Pa, m, kg*m^2, s) after the
-conversion in :mod:`shaftcheck.spec.units`; the *input* unit of a bare number is documented per field
-in docs/input.md. Unknown keys are errors (``extra='forbid'``) so that a typo never vanishes.
+Every quantity is stored as a float in SI units (rad, rad/s, W, N*m, Pa, m, kg*m^2, s; frequencies in
+Hz) after the conversion in :mod:`shaftcheck.spec.units`; the *input* unit of a bare number is
+documented per field in docs/input.md. Unknown keys are errors (``extra='forbid'``) so that a typo
+never vanishes, and NaN/infinity are refused everywhere.
 
 The line is ordered from the prime mover to the propeller. Each list item is a one-key mapping whose
 key names the element kind (``inertia``, ``shaft``, ``coupling``, ``clutch``, ``gear``, ``cardan``),
-so that a field path reads like the file: ``line.3.shaft.d``.
+so that a field path reads like the file: ``line.3.shaft.d`` (list indices count from 0).
+
+Cross-field checks raise :class:`FieldError`, which carries the location (relative to the model that
+raises it) of every field it is about, so that the loader reports the line of that field and not of
+the enclosing mapping. Warnings (suspicious but possible values) are not raised here; they live in
+:mod:`shaftcheck.spec.checks`.
 """
 
 from __future__ import annotations
 
+import datetime as _dt
+import hashlib
+import json
 import math
-from typing import Literal
+from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    PrivateAttr,
+    field_validator,
+    model_validator,
+)
 
 from shaftcheck.spec.units import (
+    TIME,
     Angle,
     Damping,
     Density,
+    Frequency,
     GainI,
     GainP,
     Inertia,
@@ -30,8 +48,10 @@ from shaftcheck.spec.units import (
     Speed,
     Stiffness,
     Stress,
-    Time,
     Torque,
+    is_percent,
+    parse_percent,
+    to_si,
 )
 
 SCHEMA_VERSION = 1
@@ -40,11 +60,37 @@ FSICR_CLASSES = ("IA Super", "IA", "IB", "IC")
 POLAR_CLASSES = ("PC1", "PC2", "PC3", "PC4", "PC5", "PC6", "PC7")
 RULE_SETS = ("fsicr-2017", "iacs-ur-i3-rev2")
 
+MAX_INCLINATION = math.radians(45.0)  # the joint model is valid for 0 <= beta < 45 deg (DESIGN §3)
+DEFAULT_SHEAR_MODULUS = 80e9  # Pa, steel; the default of Material.G (theory.md §5.1: G = 79-81 GPa)
+SPEED_PERCENT_LIMITS = (0.0, 200.0)  # analysis.speeds.to as a percentage of MCR: (lower, upper] bound
+
+Loc = tuple[str | int, ...]
+
+
+class FieldError(ValueError):
+    """A validation failure that knows which field(s) it is about.
+
+    ``problems`` is a list of ``(loc, message)``; ``loc`` is relative to the model whose validator
+    raises, written with the YAML keys (aliases) and 0-based list indices, e.g.
+    ``(("line", 3, "shaft", "d"), "must be ...")``. The loader appends it to the location pydantic
+    reports for the model, so that every problem points at its own line.
+    """
+
+    def __init__(self, problems: list[tuple[Loc, str]]):
+        self.problems = list(problems)
+        text = "; ".join((".".join(str(p) for p in loc) + ": " if loc else "") + msg for loc, msg in problems)
+        super().__init__(text)
+
+
+def _raise_if(problems: list[tuple[Loc, str]]) -> None:
+    if problems:
+        raise FieldError(problems)
+
 
 class StrictModel(BaseModel):
-    """Base of every spec model: unknown keys are errors, values are validated on assignment."""
+    """Base of every spec model: unknown keys are errors, NaN/inf refused, assignments validated."""
 
-    model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=False)
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=False, allow_inf_nan=False)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -52,21 +98,78 @@ class StrictModel(BaseModel):
 
 
 class Vessel(StrictModel):
-    name: str = Field(min_length=1, max_length=200)
-    ice_class: Literal["IA Super", "IA", "IB", "IC", "PC1", "PC2", "PC3", "PC4", "PC5", "PC6", "PC7"]
-    rules: Literal["fsicr-2017", "iacs-ur-i3-rev2"]
-    notation: str | None = Field(default=None, description="class society notation as printed, e.g. DNV 'Ice(1A)'")
+    name: str = Field(min_length=1, max_length=200, description="vessel name printed on the dossier")
+    ice_class: Literal["IA Super", "IA", "IB", "IC", "PC1", "PC2", "PC3", "PC4", "PC5", "PC6", "PC7"] = Field(
+        description="Baltic (FSICR) or Polar (IACS UR I3) ice class"
+    )
+    rules: Literal["fsicr-2017", "iacs-ur-i3-rev2"] = Field(
+        description="rule set: FSICR 2017 for the Baltic classes, IACS UR I3 Rev.2 for the Polar Classes"
+    )
+    notation: str | None = Field(
+        default=None, max_length=200, description="class society notation as printed, e.g. DNV 'Ice(1A)'"
+    )
     revision: str = Field(default="0", max_length=40, description="document revision shown on the dossier")
-    date: str | None = Field(default=None, description="date printed on the dossier (ISO 8601); default: build date")
-    project: str | None = None
-    author: str | None = None
+    date: str | None = Field(
+        default=None, description="date printed on the dossier (ISO 8601, YYYY-MM-DD); default: build date"
+    )
+    project: str | None = Field(default=None, max_length=200, description="project or hull number")
+    author: str | None = Field(default=None, max_length=200, description="name printed as the author")
+
+    @field_validator("date")
+    @classmethod
+    def _iso_date(cls, v: str | None) -> str | None:
+        if v is None:
+            return v
+        try:
+            _dt.date.fromisoformat(v)
+        except ValueError:
+            raise ValueError(f"date {v!r} is not an ISO 8601 date (YYYY-MM-DD)") from None
+        return v
 
     @model_validator(mode="after")
     def _class_matches_rules(self) -> Vessel:
         if self.rules == "fsicr-2017" and self.ice_class not in FSICR_CLASSES:
-            raise ValueError(f"ice class {self.ice_class!r} is a Polar Class: use rules 'iacs-ur-i3-rev2'")
+            raise FieldError(
+                [
+                    (
+                        ("ice_class",),
+                        f"ice class {self.ice_class!r} is a Polar Class: use rules 'iacs-ur-i3-rev2'",
+                    )
+                ]
+            )
         if self.rules == "iacs-ur-i3-rev2" and self.ice_class not in POLAR_CLASSES:
-            raise ValueError(f"ice class {self.ice_class!r} is a Baltic class: use rules 'fsicr-2017'")
+            raise FieldError(
+                [(("ice_class",), f"ice class {self.ice_class!r} is a Baltic class: use rules 'fsicr-2017'")]
+            )
+        return self
+
+
+class BladeRoot(StrictModel):
+    """The blade's cylindrical root section, for the blade failure load F_ex.
+
+    F_ex = 300 * c * t^2 * sigma_ref1 / (0.8 D - 2 r) [kN] with sigma_ref1 = 0.6 sigma_0.2 + 0.4 sigma_u
+    (FSICR 2017 / IACS UR I3 Rev.2 blade failure load; rules.md §1.8). The shaft-line checks use F_ex
+    (UR I3 Rev.2 306: propeller-shaft bending, bearings; FSICR 2017 606: safety factor 1.0 against yield).
+    """
+
+    radius: Length = Field(gt=0, description="radius r of the cylindrical root section [m]")
+    chord: Length = Field(gt=0, description="chord length c of the root section [m]")
+    thickness: Length = Field(gt=0, description="maximum thickness t of the root section [m]")
+    uts: Stress = Field(gt=0, description="blade material tensile strength sigma_u [MPa]")
+    yield_strength: Stress = Field(gt=0, alias="yield", description="blade material 0.2 % proof stress [MPa]")
+
+    model_config = ConfigDict(
+        extra="forbid", populate_by_name=True, validate_assignment=True, allow_inf_nan=False
+    )
+
+    @model_validator(mode="after")
+    def _section(self) -> BladeRoot:
+        problems: list[tuple[Loc, str]] = []
+        if self.thickness >= self.chord:
+            problems.append((("thickness",), "the root thickness must be smaller than the chord"))
+        if self.yield_strength > self.uts:
+            problems.append((("yield",), "yield must not exceed uts"))
+        _raise_if(problems)
         return self
 
 
@@ -75,68 +178,115 @@ class Propeller(StrictModel):
     hub_diameter: Length = Field(gt=0, description="hub diameter d at the propeller plane [m]")
     blades: int = Field(ge=3, le=6, description="number of blades Z (the rule tables cover 3 to 6)")
     pitch_07: Length = Field(gt=0, description="pitch at 0.7 R, free-running MCR [m]")
-    pitch_07_bollard: Length | None = Field(default=None, gt=0, description="CP propeller: pitch at bollard MCR [m]")
-    expanded_area_ratio: Number = Field(default=0.55, gt=0, le=1.5, description="EAR, for the blade ice force")
-    kind: Literal["open", "ducted"] = "open"
-    pitch: Literal["fixed", "controllable"] = "fixed"
-    node: str = Field(description="name of the line inertia that is the propeller")
-    entrained_water: Inertia = Field(default=0.0, ge=0, description="entrained-water inertia added to the node")
-    distance_to_joint: Length | None = Field(
-        default=None, gt=0, description="axial distance from the propeller plane to the nearest Cardan joint [m]"
+    pitch_07_bollard: Length | None = Field(
+        default=None, gt=0, description="CP propeller: pitch at bollard MCR [m]"
     )
-    bollard_speed: Speed | None = Field(default=None, gt=0, description="propeller speed at MCR bollard [rpm]")
+    expanded_area_ratio: Number = Field(
+        default=0.55, gt=0, le=1.5, description="EAR, for the blade ice force"
+    )
+    kind: Literal["open", "ducted"] = Field(default="open", description="open or ducted (nozzle) propeller")
+    pitch: Literal["fixed", "controllable"] = Field(default="fixed", description="FP or CP propeller")
+    node: str = Field(min_length=1, description="name of the line inertia that is the propeller")
+    entrained_water: Inertia = Field(
+        default=0.0, ge=0, description="entrained-water inertia added to the node"
+    )
+    distance_to_joint: Length | None = Field(
+        default=None,
+        gt=0,
+        description="axial distance from the propeller plane to the nearest Cardan joint [m]",
+    )
+    bollard_speed: Speed | None = Field(
+        default=None, gt=0, description="propeller speed at MCR bollard (the rule's n for Q_max) [rpm]"
+    )
     torque_at_rated: Torque | None = Field(
         default=None, gt=0, description="hydrodynamic propeller torque at rated speed, free running [N*m]"
     )
+    blade_root: BladeRoot | None = Field(default=None, description="root section, for the blade failure load")
 
     @model_validator(mode="after")
     def _hub_smaller(self) -> Propeller:
+        problems: list[tuple[Loc, str]] = []
         if self.hub_diameter >= self.diameter:
-            raise ValueError(
-                f"hub_diameter ({self.hub_diameter:g} m) must be smaller than diameter ({self.diameter:g} m)"
+            problems.append(
+                (
+                    ("hub_diameter",),
+                    f"hub_diameter ({self.hub_diameter:g} m) must be smaller than diameter "
+                    f"({self.diameter:g} m)",
+                )
             )
+        root = self.blade_root
+        if root is not None and 2.0 * root.radius >= 0.8 * self.diameter:
+            problems.append(
+                (
+                    ("blade_root", "radius"),
+                    "the root section radius must be below 0.4 D (F_ex has 0.8 D - 2 r)",
+                )
+            )
+        if root is not None and root.radius < 0.5 * self.hub_diameter:
+            problems.append(
+                (("blade_root", "radius"), "the root section radius must not be inside the hub (d/2)")
+            )
+        if self.pitch == "fixed" and self.pitch_07_bollard is not None:
+            problems.append(
+                (("pitch_07_bollard",), "pitch_07_bollard is only for a controllable-pitch propeller")
+            )
+        _raise_if(problems)
         return self
+
+
+def _curve_problems(pts: list[tuple[float, float]]) -> list[tuple[Loc, str]]:
+    problems: list[tuple[Loc, str]] = []
+    for i, (w, t) in enumerate(pts):
+        if w < 0:
+            problems.append(((i, 0), "torque_curve speeds must be >= 0"))
+        if t <= 0:
+            problems.append(((i, 1), "torque_curve torques must be > 0"))
+        if i > 0 and w <= pts[i - 1][0]:
+            problems.append(((i, 0), "torque_curve speeds must increase strictly"))
+    return problems
 
 
 class TorqueCurve(StrictModel):
     """Maximum prime-mover torque against speed, linearly interpolated; constant outside the points."""
 
-    points: list[tuple[Speed, Torque]] = Field(min_length=1)
+    points: list[tuple[Speed, Torque]] = Field(min_length=1, description="[speed, torque] points")
 
     @field_validator("points")
     @classmethod
     def _increasing(cls, pts: list[tuple[float, float]]) -> list[tuple[float, float]]:
-        for i in range(1, len(pts)):
-            if pts[i][0] <= pts[i - 1][0]:
-                raise ValueError("torque_curve speeds must increase strictly")
-        for w, t in pts:
-            if w < 0 or t <= 0:
-                raise ValueError("torque_curve needs speeds >= 0 and torques > 0")
+        _raise_if(_curve_problems(pts))
         return pts
 
 
 class Control(StrictModel):
-    mode: Literal["speed", "torque", "fixed_speed"] = "speed"
+    mode: Literal["speed", "torque", "fixed_speed"] = Field(
+        default="speed",
+        description="speed (PI governor / drive speed loop), torque (constant) or fixed_speed",
+    )
     kp: GainP | None = Field(default=None, ge=0, description="proportional gain [N*m per rad/s]")
     ki: GainI | None = Field(default=None, ge=0, description="integral gain [N*m per rad]")
 
 
 class Harmonic(StrictModel):
-    order: float = Field(gt=0, le=60, description="order relative to the prime-mover shaft")
-    amplitude: Torque = Field(ge=0)
-    phase: Angle = 0.0
+    order: Number = Field(gt=0, le=60, description="order relative to the prime-mover shaft")
+    amplitude: Torque = Field(ge=0, description="torque amplitude [N*m]")
+    phase: Angle = Field(default=0.0, description="phase angle [deg] (against crank angle 0)")
 
 
 class PrimeMover(StrictModel):
-    kind: Literal["electric_motor", "diesel", "turbine"]
+    kind: Literal["electric_motor", "diesel", "turbine"] = Field(description="prime-mover type")
     rated_power: Power = Field(gt=0, description="MCR power [kW]")
     rated_speed: Speed = Field(gt=0, description="MCR speed of the prime mover [rpm]")
-    node: str | None = Field(default=None, description="line inertia the torque acts on; default: the first")
-    max_torque: Torque | None = Field(default=None, gt=0, description="peak torque (motor: Q_motor)")
-    torque_curve: list[tuple[Speed, Torque]] | None = None
-    control: Control = Field(default_factory=Control)
-    harmonics: list[Harmonic] = Field(default_factory=list)
-    strokes: Literal[2, 4] | None = None
+    node: str | None = Field(
+        default=None, min_length=1, description="line inertia the torque acts on; default: the first"
+    )
+    max_torque: Torque | None = Field(default=None, gt=0, description="peak torque (motor: Q_motor) [N*m]")
+    torque_curve: list[tuple[Speed, Torque]] | None = Field(
+        default=None, description="maximum torque against speed: [[speed, torque], ...]"
+    )
+    control: Control = Field(default_factory=Control, description="speed control")
+    harmonics: list[Harmonic] = Field(default_factory=list, description="standard steady-state excitation")
+    strokes: Literal[2, 4] | None = Field(default=None, description="diesel: 2- or 4-stroke")
     direct_drive: bool = Field(default=False, description="diesel coupled directly (no elastic coupling)")
 
     @field_validator("torque_curve")
@@ -146,8 +296,18 @@ class PrimeMover(StrictModel):
             return pts
         if len(pts) < 2:
             raise ValueError("torque_curve needs at least two [speed, torque] points")
-        TorqueCurve(points=pts)
+        _raise_if(_curve_problems(pts))
         return pts
+
+    @model_validator(mode="after")
+    def _kind_fields(self) -> PrimeMover:
+        problems: list[tuple[Loc, str]] = []
+        if self.kind != "diesel" and self.strokes is not None:
+            problems.append((("strokes",), "strokes is only for a diesel engine"))
+        if self.kind != "diesel" and self.direct_drive:
+            problems.append((("direct_drive",), "direct_drive is only for a diesel engine"))
+        _raise_if(problems)
+        return self
 
 
 # --------------------------------------------------------------------------------------------------
@@ -157,133 +317,217 @@ class PrimeMover(StrictModel):
 class Material(StrictModel):
     uts: Stress = Field(gt=0, description="specified minimum tensile strength sigma_B [MPa]")
     yield_strength: Stress = Field(gt=0, alias="yield", description="yield or 0.2 % proof stress [MPa]")
-    G: Modulus = Field(default=80e9, gt=0, description="shear modulus [GPa]")
-    density: Density = Field(default=7850.0, gt=0)
-    kind: Literal["carbon", "alloy", "stainless"] = "carbon"
+    G: Modulus = Field(default=DEFAULT_SHEAR_MODULUS, gt=0, description="shear modulus [GPa]")
+    density: Density = Field(default=7850.0, gt=0, description="density [kg/m^3]")
+    kind: Literal["carbon", "alloy", "stainless"] = Field(
+        default="carbon", description="steel kind (selects the UR M68 sigma_B cap)"
+    )
 
-    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+    model_config = ConfigDict(
+        extra="forbid", populate_by_name=True, validate_assignment=True, allow_inf_nan=False
+    )
 
     @model_validator(mode="after")
     def _yield_below_uts(self) -> Material:
         if self.yield_strength > self.uts:
-            raise ValueError("yield must not exceed uts")
+            raise FieldError(
+                [
+                    (
+                        ("yield",),
+                        f"yield ({self.yield_strength / 1e6:g} MPa) must not exceed uts "
+                        f"({self.uts / 1e6:g} MPa)",
+                    )
+                ]
+            )
         return self
 
 
 class RelativeDamping(StrictModel):
     """Relative damping of a spring: exactly one of c, loss_factor, psi, dynamic_magnifier."""
 
-    c: Damping | None = Field(default=None, ge=0)
-    loss_factor: Number | None = Field(default=None, ge=0, le=2)
-    psi: Number | None = Field(default=None, ge=0, le=10, description="relative damping (energy ratio)")
-    dynamic_magnifier: Number | None = Field(default=None, gt=0)
+    c: Damping | None = Field(default=None, ge=0, description="viscous coefficient [N*m*s/rad]")
+    loss_factor: Number | None = Field(default=None, ge=0, le=2, description="loss factor eta")
+    psi: Number | None = Field(default=None, ge=0, le=10, description="relative damping (energy ratio) psi")
+    dynamic_magnifier: Number | None = Field(default=None, gt=0, description="dynamic magnifier M = 1/eta")
 
     @model_validator(mode="after")
     def _one(self) -> RelativeDamping:
         given = [n for n in ("c", "loss_factor", "psi", "dynamic_magnifier") if getattr(self, n) is not None]
         if len(given) != 1:
-            raise ValueError("give exactly one of c, loss_factor, psi, dynamic_magnifier")
+            raise FieldError(
+                [
+                    (
+                        (),
+                        "give exactly one of c, loss_factor, psi, dynamic_magnifier"
+                        + (f" (got {', '.join(given)})" if given else " (got none)"),
+                    )
+                ]
+            )
         return self
 
 
 class InertiaElement(StrictModel):
-    name: str = Field(min_length=1)
+    name: str = Field(min_length=1, max_length=120, description="unique element name")
     J: Inertia = Field(gt=0, description="mass moment of inertia [kg*m^2]")
     damping: Damping = Field(default=0.0, ge=0, description="absolute damping to ground [N*m*s/rad]")
 
 
 class ShaftElement(StrictModel):
-    name: str = Field(min_length=1)
-    length: Length | None = Field(default=None, gt=0)
+    name: str = Field(min_length=1, max_length=120, description="unique element name")
+    length: Length | None = Field(default=None, gt=0, description="length between the end nodes [m]")
     d: Length | None = Field(default=None, gt=0, description="outer diameter [m]")
     d_i: Length = Field(default=0.0, ge=0, description="bore diameter [m]")
     k: Stiffness | None = Field(default=None, gt=0, description="torsional stiffness; default G*Ip/L")
     J: Inertia | None = Field(default=None, ge=0, description="shaft inertia, lumped half to each end")
-    material: Material | None = None
-    section: Literal["intermediate", "thrust", "propeller", "stern_tube", "other"] = "intermediate"
+    material: Material | None = Field(default=None, description="shaft material")
+    section: Literal["intermediate", "thrust", "propeller", "stern_tube", "other"] = Field(
+        default="intermediate", description="shaft kind for the rule checks"
+    )
     ck: Number | None = Field(default=None, gt=0, le=1, description="UR M68 C_K stress-concentration factor")
     alpha_t: Number = Field(default=1.0, ge=1, description="UR I3 torsional notch factor of the section")
-    damping: RelativeDamping | None = None
+    damping: RelativeDamping | None = Field(default=None, description="relative (material) damping")
 
     @model_validator(mode="after")
     def _geometry(self) -> ShaftElement:
+        problems: list[tuple[Loc, str]] = []
         if self.k is None and (self.length is None or self.d is None):
-            raise ValueError("a shaft needs either k or both length and d")
+            missing = [n for n in ("length", "d") if getattr(self, n) is None]
+            for n in missing:
+                problems.append(((n,), "a shaft needs either k or both length and d"))
         if self.d is not None and self.d_i >= self.d:
-            raise ValueError(f"d_i ({self.d_i:g} m) must be smaller than d ({self.d:g} m)")
+            problems.append((("d_i",), f"d_i ({self.d_i:g} m) must be smaller than d ({self.d:g} m)"))
+        if self.d is None and self.d_i > 0:
+            problems.append((("d",), "a bore d_i needs the outer diameter d"))
+        if not problems and self.k is None:
+            k = self.stiffness()
+            if not (math.isfinite(k) and k > 0):
+                problems.append(
+                    (("d",), f"the stiffness G*Ip/L of this shaft is not a usable number ({k:g})")
+                )
+        _raise_if(problems)
         return self
+
+    def stiffness(self) -> float:
+        """Torsional stiffness [N*m/rad]: ``k`` if given, else k = G * Ip / L with Ip = pi (d^4 - d_i^4) / 32.
+
+        Source: elementary torsion of a circular (hollow) shaft; the same formula as openTorsion's
+        shaft element (Aalto-Arotor/openTorsion, opentorsion/elements/shaft_element.py).
+        """
+        if self.k is not None:
+            return self.k
+        assert self.length is not None and self.d is not None
+        G = self.material.G if self.material is not None else DEFAULT_SHEAR_MODULUS
+        ip = math.pi * (self.d**4 - self.d_i**4) / 32.0
+        return G * ip / self.length
 
 
 class CouplingElement(StrictModel):
-    name: str = Field(min_length=1)
-    k: Stiffness = Field(gt=0, description="dynamic torsional stiffness")
-    damping: RelativeDamping | None = None
-    T_KN: Torque | None = Field(default=None, gt=0, description="nominal torque rating")
-    T_Kmax: Torque | None = Field(default=None, gt=0, description="maximum torque for one cycle T_Kmax(N=1)")
-    T_Kmax1: Torque | None = Field(default=None, gt=0, description="maximum torque at 5e4 cycles")
-    T_KV: Torque | None = Field(default=None, gt=0, description="permissible vibratory torque at 1e6 cycles")
-    delta_T_Kmax: Torque | None = Field(default=None, gt=0, description="torque range at 5e4 cycles")
-    J_in: Inertia = Field(default=0.0, ge=0, description="inertia of the input half")
-    J_out: Inertia = Field(default=0.0, ge=0, description="inertia of the output half")
+    name: str = Field(min_length=1, max_length=120, description="unique element name")
+    k: Stiffness = Field(gt=0, description="dynamic torsional stiffness [N*m/rad]")
+    damping: RelativeDamping | None = Field(default=None, description="relative damping (maker's data)")
+    T_KN: Torque | None = Field(default=None, gt=0, description="nominal torque rating [N*m]")
+    T_Kmax: Torque | None = Field(
+        default=None, gt=0, description="maximum torque for one cycle T_Kmax(N=1) [N*m]"
+    )
+    T_Kmax1: Torque | None = Field(default=None, gt=0, description="maximum torque at 5e4 cycles [N*m]")
+    T_KV: Torque | None = Field(
+        default=None, gt=0, description="permissible vibratory torque at 1e6 cycles [N*m]"
+    )
+    delta_T_Kmax: Torque | None = Field(default=None, gt=0, description="torque range at 5e4 cycles [N*m]")
+    J_in: Inertia = Field(default=0.0, ge=0, description="inertia of the input half [kg*m^2]")
+    J_out: Inertia = Field(default=0.0, ge=0, description="inertia of the output half [kg*m^2]")
+
+    @model_validator(mode="after")
+    def _ratings(self) -> CouplingElement:
+        if self.T_KN is not None and self.T_Kmax is not None and self.T_Kmax < self.T_KN:
+            raise FieldError([(("T_Kmax",), "T_Kmax must not be below T_KN")])
+        return self
 
 
 class ClutchElement(StrictModel):
-    name: str = Field(min_length=1)
-    k: Stiffness = Field(gt=0)
-    static_friction_torque: Torque = Field(gt=0)
-    damping: RelativeDamping | None = None
+    name: str = Field(min_length=1, max_length=120, description="unique element name")
+    k: Stiffness = Field(gt=0, description="torsional stiffness [N*m/rad]")
+    static_friction_torque: Torque = Field(gt=0, description="static friction torque [N*m]")
+    damping: RelativeDamping | None = Field(default=None, description="relative damping")
 
 
 class GearElement(StrictModel):
-    name: str = Field(min_length=1)
-    ratio: float = Field(gt=0, le=100, description="input speed / output speed")
-    J_in: Inertia = Field(default=0.0, ge=0, description="pinion-side inertia")
-    J_out: Inertia = Field(default=0.0, ge=0, description="wheel-side inertia")
-    rated_torque: Torque | None = Field(default=None, gt=0, description="output-side rating (maker)")
+    name: str = Field(min_length=1, max_length=120, description="unique element name")
+    ratio: Number = Field(gt=0, le=100, description="input speed / output speed")
+    J_in: Inertia = Field(default=0.0, ge=0, description="pinion-side inertia [kg*m^2]")
+    J_out: Inertia = Field(default=0.0, ge=0, description="wheel-side inertia [kg*m^2]")
+    rated_torque: Torque | None = Field(default=None, gt=0, description="output-side rating (maker) [N*m]")
 
 
 class Inclination(StrictModel):
-    mode: Literal["fixed", "dynamic"] = "fixed"
-    k_beta: Stiffness | None = Field(default=None, gt=0, description="bending stiffness seen by beta")
-    J_beta: Inertia | None = Field(default=None, gt=0, description="tilt inertia about the joint centre")
-    c_beta: Damping = Field(default=0.0, ge=0)
+    mode: Literal["fixed", "dynamic"] = Field(
+        default="fixed", description="fixed beta, or beta as a coordinate"
+    )
+    k_beta: Stiffness | None = Field(
+        default=None, gt=0, description="bending stiffness seen by beta [N*m/rad]"
+    )
+    J_beta: Inertia | None = Field(
+        default=None, gt=0, description="tilt inertia about the joint centre [kg*m^2]"
+    )
+    c_beta: Damping = Field(default=0.0, ge=0, description="tilt damping [N*m*s/rad]")
 
     @model_validator(mode="after")
     def _dynamic_needs(self) -> Inclination:
-        if self.mode == "dynamic" and (self.k_beta is None or self.J_beta is None):
-            raise ValueError("a dynamic inclination needs k_beta and J_beta")
+        if self.mode == "dynamic":
+            _raise_if(
+                [
+                    ((n,), "a dynamic inclination needs k_beta and J_beta")
+                    for n in ("k_beta", "J_beta")
+                    if getattr(self, n) is None
+                ]
+            )
         return self
 
 
 class CardanElement(StrictModel):
-    name: str = Field(min_length=1)
-    beta: Angle = Field(gt=0, description="design inclination beta0 [deg]; overridden by analysis.inclinations")
-    yokes_J: tuple[Inertia, Inertia] = Field(description="[input yoke, output yoke] inertias")
-    spider_I: tuple[Inertia, Inertia, Inertia] = Field(
-        description="spider principal inertias [about arm in input yoke, about arm in output yoke, about normal]"
+    name: str = Field(min_length=1, max_length=120, description="unique element name")
+    beta: Angle = Field(
+        gt=0, description="design inclination beta0 [deg]; overridden by analysis.inclinations"
     )
-    T_rated: Torque | None = Field(default=None, gt=0, description="maker's rated torque")
-    T_peak: Torque | None = Field(default=None, gt=0, description="maker's peak torque rating")
+    yokes_J: tuple[Inertia, Inertia] = Field(description="[input yoke, output yoke] inertias [kg*m^2]")
+    spider_I: tuple[Inertia, Inertia, Inertia] = Field(
+        description="spider principal inertias [about arm in input yoke, about arm in output yoke, about "
+        "normal]"
+    )
+    T_rated: Torque | None = Field(default=None, gt=0, description="maker's rated torque [N*m]")
+    T_peak: Torque | None = Field(default=None, gt=0, description="maker's peak torque rating [N*m]")
     yoke_phase: Literal["in_phase", "crossed"] | float = Field(
         default="in_phase",
-        description="second joint of a pair: intermediate-shaft yokes in one plane, crossed, or an angle [deg]",
+        description="second joint of a pair: intermediate-shaft yokes in one plane, crossed, or an angle "
+        "[deg]"
+        " (a bare number, stored in degrees as given)",
     )
-    arrangement: Literal["Z", "W"] = "Z"
-    inclination: Inclination = Field(default_factory=Inclination)
+    arrangement: Literal["Z", "W"] = Field(default="Z", description="double-Cardan arrangement")
+    inclination: Inclination = Field(default_factory=Inclination, description="fixed or moving inclination")
 
     @field_validator("beta")
     @classmethod
     def _beta_range(cls, b: float) -> float:
-        if b >= math.radians(45.0):
+        if b >= MAX_INCLINATION:
             raise ValueError(f"beta must be below 45 deg (got {math.degrees(b):.4g} deg)")
         return b
 
-    @field_validator("yokes_J", "spider_I")
+    @field_validator("yoke_phase", mode="before")
     @classmethod
-    def _nonneg(cls, v: tuple[float, ...]) -> tuple[float, ...]:
-        if any(x < 0 for x in v):
-            raise ValueError("inertias must be >= 0")
-        return v
+    def _yoke_phase(cls, v: Any) -> Any:
+        if isinstance(v, str) and v in ("in_phase", "crossed"):
+            return v
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            raise ValueError("yoke_phase must be 'in_phase', 'crossed' or an angle in degrees (a number)")
+        if not (math.isfinite(v) and -180.0 <= v <= 180.0):
+            raise ValueError("a yoke_phase angle must be a finite number of degrees in [-180, 180]")
+        return float(v)
+
+    @model_validator(mode="after")
+    def _ratings(self) -> CardanElement:
+        if self.T_rated is not None and self.T_peak is not None and self.T_peak < self.T_rated:
+            raise FieldError([(("T_peak",), "T_peak must not be below T_rated")])
+        return self
 
 
 ELEMENT_KINDS = {
@@ -294,25 +538,32 @@ ELEMENT_KINDS = {
     "gear": GearElement,
     "cardan": CardanElement,
 }
+SPRING_KINDS = ("shaft", "coupling", "clutch")
 
 
 class LineItem(StrictModel):
     """One line element; exactly one key is given."""
 
-    inertia: InertiaElement | None = None
-    shaft: ShaftElement | None = None
-    coupling: CouplingElement | None = None
-    clutch: ClutchElement | None = None
-    gear: GearElement | None = None
-    cardan: CardanElement | None = None
+    inertia: InertiaElement | None = Field(default=None, description="a lumped inertia")
+    shaft: ShaftElement | None = Field(default=None, description="a shaft section (spring)")
+    coupling: CouplingElement | None = Field(default=None, description="an elastic coupling (spring)")
+    clutch: ClutchElement | None = Field(default=None, description="a clutch (spring)")
+    gear: GearElement | None = Field(default=None, description="a gear stage")
+    cardan: CardanElement | None = Field(default=None, description="a Cardan (Hooke's) joint")
 
     @model_validator(mode="after")
     def _exactly_one(self) -> LineItem:
         given = [k for k in ELEMENT_KINDS if getattr(self, k) is not None]
         if len(given) != 1:
-            raise ValueError(
-                "each line item is one mapping with exactly one of: " + ", ".join(ELEMENT_KINDS)
-                + (f" (got {', '.join(given)})" if given else "")
+            raise FieldError(
+                [
+                    (
+                        (given[1],) if len(given) > 1 else (),
+                        "each line item is one mapping with exactly one of: "
+                        + ", ".join(ELEMENT_KINDS)
+                        + (f" (got {', '.join(given)})" if given else ""),
+                    )
+                ]
             )
         return self
 
@@ -330,34 +581,56 @@ class LineItem(StrictModel):
 
 
 class ModalDamping(StrictModel):
-    zeta: float = Field(gt=0, lt=1, description="modal damping ratio for every elastic mode")
+    zeta: Number = Field(gt=0, lt=1, description="modal damping ratio for every elastic mode")
 
 
 class RayleighDamping(StrictModel):
-    zeta: tuple[float, float] = Field(description="damping ratios at the two frequencies")
-    frequencies: tuple[float, float] = Field(description="the two frequencies [Hz]")
+    zeta: tuple[Number, Number] = Field(description="damping ratios at the two frequencies")
+    frequencies: tuple[Frequency, Frequency] = Field(description="the two frequencies [Hz]")
+
+    @model_validator(mode="after")
+    def _ok(self) -> RayleighDamping:
+        problems: list[tuple[Loc, str]] = []
+        for i, z in enumerate(self.zeta):
+            if not 0 < z < 1:
+                problems.append((("zeta", i), "a damping ratio must be in (0, 1)"))
+        for i, f in enumerate(self.frequencies):
+            if f <= 0:
+                problems.append((("frequencies", i), "frequencies must be > 0 Hz"))
+        if not problems and self.frequencies[1] <= self.frequencies[0]:
+            problems.append((("frequencies", 1), "the second frequency must be above the first"))
+        _raise_if(problems)
+        return self
 
 
 class DampingSpec(StrictModel):
     """Global damping added to the element dampers. Relative damping given as a loss factor, psi or
     dynamic magnifier is converted to viscous at ``reference_frequency`` (default: the first elastic mode)."""
 
-    modal: ModalDamping | None = None
-    rayleigh: RayleighDamping | None = None
-    reference_frequency: float | None = Field(default=None, gt=0, description="[Hz]")
+    modal: ModalDamping | None = Field(default=None, description="modal damping on every elastic mode")
+    rayleigh: RayleighDamping | None = Field(default=None, description="Rayleigh damping C = a M + b K")
+    reference_frequency: Frequency | None = Field(
+        default=None, gt=0, description="frequency for the relative-damping conversion [Hz]"
+    )
 
     @model_validator(mode="after")
     def _not_both(self) -> DampingSpec:
         if self.modal is not None and self.rayleigh is not None:
-            raise ValueError("give modal or rayleigh damping, not both")
+            raise FieldError([(("rayleigh",), "give modal or rayleigh damping, not both")])
         return self
 
 
 class Operation(StrictModel):
-    speed_min: Speed = Field(gt=0, description="lowest continuous propeller-shaft speed [rpm]")
-    speed_max: Speed | None = Field(default=None, gt=0, description="highest; default MCR")
-    mcr_speed: Speed | None = Field(default=None, gt=0, description="propeller speed at MCR; default from gear")
-    bollard_speed: Speed | None = Field(default=None, gt=0)
+    speed_min: Speed = Field(gt=0, description="lowest continuous speed [rpm]")
+    speed_max: Speed | None = Field(
+        default=None, gt=0, description="highest continuous speed; default MCR [rpm]"
+    )
+    mcr_speed: Speed | None = Field(
+        default=None,
+        gt=0,
+        description="MCR speed of the reference shaft; default from rated_speed and gears [rpm]",
+    )
+    bollard_speed: Speed | None = Field(default=None, gt=0, description="speed at MCR bollard [rpm]")
     reference: Literal["propeller", "prime_mover"] = Field(
         default="propeller", description="which shaft the speeds of operation and analysis refer to"
     )
@@ -365,39 +638,123 @@ class Operation(StrictModel):
     @model_validator(mode="after")
     def _range(self) -> Operation:
         if self.speed_max is not None and self.speed_min >= self.speed_max:
-            raise ValueError("speed_min must be below speed_max")
+            raise FieldError([(("speed_max",), "speed_max must be above speed_min")])
         return self
 
 
 class SpeedGrid(StrictModel):
-    start: Speed | None = Field(default=None, alias="from", gt=0)
-    stop: str | float | None = Field(default=None, alias="to", description="rpm or a percentage of MCR")
-    step: Speed = Field(default=10 * 2 * math.pi / 60, gt=0)
+    """Speed grid of the scan. ``to`` may be a percentage of the MCR speed of the reference shaft
+    (``105 %``); the Spec resolves it to rad/s and keeps the percentage in :attr:`stop_percent`."""
 
-    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+    start: Speed | None = Field(
+        default=None, alias="from", gt=0, description="first speed; default speed_min"
+    )
+    stop: Speed | None = Field(
+        default=None,
+        alias="to",
+        gt=0,
+        description="last speed [rpm] or a percentage of MCR; default speed_max",
+    )
+    step: Speed = Field(default=10 * 2 * math.pi / 60, gt=0, description="speed step [rpm]")
+
+    model_config = ConfigDict(
+        extra="forbid", populate_by_name=True, validate_assignment=True, allow_inf_nan=False
+    )
+
+    _stop_percent: float | None = PrivateAttr(default=None)
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _percent(cls, data: Any, handler: Any) -> SpeedGrid:
+        pct: float | None = None
+        if isinstance(data, dict):
+            key = "to" if "to" in data else ("stop" if "stop" in data else None)
+            if key is not None and is_percent(data[key]):
+                try:
+                    pct = parse_percent(data[key], "analysis.speeds.to")
+                except ValueError as exc:
+                    raise FieldError([((key,), str(exc))]) from None
+                lo, hi = SPEED_PERCENT_LIMITS
+                if not lo < pct <= hi:
+                    raise FieldError([((key,), f"a percentage of MCR must be in ({lo:g}, {hi:g}] %")])
+                data = {k: v for k, v in data.items() if k != key}
+        model = handler(data)
+        if pct is not None:
+            model._stop_percent = pct
+        return model
+
+    @property
+    def stop_percent(self) -> float | None:
+        """The percentage of MCR given for ``to`` (e.g. 105.0), or None if an absolute speed was given."""
+        return self._stop_percent
 
 
 class IceBending(StrictModel):
-    enabled: bool = True
-    scale: float = Field(default=1.0, ge=0, le=10)
-    radius_fraction: float = Field(default=0.35, gt=0, lt=0.5, description="load radius / D")
+    enabled: bool = Field(default=True, description="apply the ice bending moment to dynamic joints")
+    scale: Number = Field(default=1.0, ge=0, le=10, description="factor on the default ice bending moment")
+    radius_fraction: Number = Field(default=0.35, gt=0, lt=0.5, description="load radius / D")
+
+
+def _time_or_auto(v: Any) -> Any:
+    if isinstance(v, str) and v.strip() == "auto":
+        return "auto"
+    return to_si(v, TIME)
 
 
 class Analysis(StrictModel):
-    cases: Literal["all"] | list[Literal[1, 2, 3, 4]] = "all"
-    speeds: SpeedGrid = Field(default_factory=SpeedGrid)
-    phase_step: Angle = Field(default=math.radians(1.0), gt=0)
-    inclinations: list[Angle] | None = None
-    dt: Literal["auto"] | Time = "auto"
-    steps_per_pulse: int = Field(default=50, ge=10)
-    steps_per_period: int = Field(default=20, ge=8, description="per period of the highest retained mode")
-    max_frequency: float | None = Field(default=None, gt=0, description="highest mode retained [Hz]")
-    coupling_tol: float = Field(default=1e-9, gt=0, lt=1e-2)
-    coupling: Literal["staggered", "monolithic"] = "staggered"
-    settle_revolutions: float = Field(default=20.0, ge=1)
-    tail_revolutions: float = Field(default=1.0, ge=0)
-    executor: Literal["serial", "processes", "dask"] = "processes"
-    ice_bending: IceBending = Field(default_factory=IceBending)
+    cases: Literal["all"] | list[Literal[1, 2, 3, 4]] = Field(
+        default="all", description="rule excitation cases: 'all' or a list of 1..4"
+    )
+    speeds: SpeedGrid = Field(default_factory=SpeedGrid, description="speed grid of the scan")
+    phase_step: Angle = Field(default=math.radians(1.0), gt=0, description="ice start-phase step [deg]")
+    inclinations: list[Angle] | None = Field(
+        default=None, description="initial inclinations beta0 to scan [deg]; default: each joint's beta"
+    )
+    dt: Literal["auto"] | float = Field(default="auto", description="time step [s] or 'auto'")
+    steps_per_pulse: int = Field(default=50, ge=10, le=100000, description="minimum time steps per ice pulse")
+    steps_per_period: int = Field(
+        default=20, ge=8, le=100000, description="per period of the highest retained mode"
+    )
+    max_frequency: Frequency | None = Field(default=None, gt=0, description="highest mode retained [Hz]")
+    coupling_tol: Number = Field(
+        default=1e-9,
+        gt=0,
+        lt=1e-2,
+        description="torsion/inclination coupling tolerance |dbeta| <= tol |beta|",
+    )
+    coupling: Literal["staggered", "monolithic"] = Field(
+        default="staggered", description="staggered (decoupling) or monolithic Newton"
+    )
+    settle_revolutions: Number = Field(
+        default=20.0, ge=1, le=10000, description="revolutions to steady state"
+    )
+    tail_revolutions: Number = Field(
+        default=1.0, ge=0, le=10000, description="decay tail after the ice [rev]"
+    )
+    executor: Literal["serial", "processes", "dask"] = Field(default="processes", description="scan executor")
+    ice_bending: IceBending = Field(default_factory=IceBending, description="ice bending moment on beta")
+
+    @field_validator("cases", mode="before")
+    @classmethod
+    def _cases(cls, v: Any) -> Any:
+        if v == "all":
+            return v
+        if not isinstance(v, list) or not v:
+            raise ValueError("cases must be 'all' or a non-empty list of case numbers 1, 2, 3, 4")
+        for c in v:
+            if isinstance(c, bool) or c not in (1, 2, 3, 4):
+                raise ValueError(f"unknown excitation case {c!r}: the rules define cases 1, 2, 3, 4")
+        if len(set(v)) != len(v):
+            raise ValueError("cases are listed twice")
+        return v
+
+    @field_validator("dt", mode="before")
+    @classmethod
+    def _dt(cls, v: Any) -> Any:
+        out = _time_or_auto(v)
+        if out != "auto" and out <= 0:
+            raise ValueError("dt must be > 0 s or 'auto'")
+        return out
 
     @field_validator("inclinations")
     @classmethod
@@ -406,42 +763,324 @@ class Analysis(StrictModel):
             return v
         if not v:
             raise ValueError("inclinations must list at least one angle")
-        for b in v:
-            if not 0 <= b < math.radians(45):
-                raise ValueError("every inclination must be in [0, 45) deg")
+        _raise_if(
+            [
+                ((i,), "every inclination must be in [0, 45) deg")
+                for i, b in enumerate(v)
+                if not 0 <= b < MAX_INCLINATION
+            ]
+        )
         return v
 
 
 class Spec(StrictModel):
-    schema_: Literal[1] = Field(alias="schema")
-    vessel: Vessel
-    propeller: Propeller
-    prime_mover: PrimeMover
-    line: list[LineItem] = Field(min_length=2)
-    damping: DampingSpec = Field(default_factory=DampingSpec)
-    operation: Operation
-    analysis: Analysis = Field(default_factory=Analysis)
+    schema_: Literal[1] = Field(alias="schema", description="input-file schema version (1)")
+    vessel: Vessel = Field(description="vessel and class")
+    propeller: Propeller = Field(description="propeller data")
+    prime_mover: PrimeMover = Field(description="prime mover")
+    line: list[LineItem] = Field(min_length=2, description="the shaft line, prime mover to propeller")
+    damping: DampingSpec = Field(default_factory=DampingSpec, description="global damping")
+    operation: Operation = Field(description="operating speed range")
+    analysis: Analysis = Field(default_factory=Analysis, description="analysis settings")
 
-    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+    model_config = ConfigDict(
+        extra="forbid", populate_by_name=True, validate_assignment=True, allow_inf_nan=False
+    )
+
+    _source_sha256: str | None = PrivateAttr(default=None)
+    _source_file: str | None = PrivateAttr(default=None)
+    _warnings: list[Any] = PrivateAttr(default_factory=list)
+
+    @field_validator("schema_", mode="before")
+    @classmethod
+    def _schema_version(cls, v: Any) -> Any:
+        if isinstance(v, bool) or v != SCHEMA_VERSION:
+            raise ValueError(
+                f"unsupported schema version {v!r}: this shaftcheck reads schema: {SCHEMA_VERSION}"
+            )
+        return v
 
     @model_validator(mode="after")
     def _cross_checks(self) -> Spec:
-        names = [item.element.name for item in self.line]  # type: ignore[attr-defined]
-        seen: set[str] = set()
-        for n in names:
-            if n in seen:
-                raise ValueError(f"line element name {n!r} is used twice; names must be unique")
-            seen.add(n)
-        inertia_names = {item.inertia.name for item in self.line if item.inertia is not None}
-        if self.propeller.node not in inertia_names:
-            raise ValueError(
-                f"propeller.node {self.propeller.node!r} is not the name of an inertia in line"
-            )
-        if self.prime_mover.node is not None and self.prime_mover.node not in inertia_names:
-            raise ValueError(f"prime_mover.node {self.prime_mover.node!r} is not an inertia in line")
+        problems: list[tuple[Loc, str]] = []
+        problems += self._name_problems()
+        problems += self._topology_problems()
+        problems += self._speed_problems()
+        _raise_if(problems)
         return self
 
-    # convenience accessors used by later stages -------------------------------------------------
+    # ---- cross-field checks (errors) ----------------------------------------------------------------
+    def _name_problems(self) -> list[tuple[Loc, str]]:
+        problems: list[tuple[Loc, str]] = []
+        first: dict[str, int] = {}
+        for i, item in enumerate(self.line):
+            name = item.element.name  # type: ignore[attr-defined]
+            if name in first:
+                problems.append(
+                    (
+                        ("line", i, item.kind, "name"),
+                        f"line element name {name!r} is already used by line.{first[name]}; names must "
+                        "be unique",
+                    )
+                )
+            else:
+                first[name] = i
+        inertia_names = [item.inertia.name for item in self.line if item.inertia is not None]
+        if self.propeller.node not in inertia_names:
+            problems.append(
+                (
+                    ("propeller", "node"),
+                    f"propeller.node {self.propeller.node!r} is not the name of an inertia in line"
+                    + _choices(inertia_names),
+                )
+            )
+        elif inertia_names[-1] != self.propeller.node:
+            problems.append(
+                (
+                    ("propeller", "node"),
+                    "the line runs from the prime mover to the propeller: propeller.node "
+                    f"{self.propeller.node!r}"
+                    f" must be the last inertia (the last is {inertia_names[-1]!r})",
+                )
+            )
+        if self.prime_mover.node is not None and self.prime_mover.node not in inertia_names:
+            problems.append(
+                (
+                    ("prime_mover", "node"),
+                    f"prime_mover.node {self.prime_mover.node!r} is not the name of an inertia in line"
+                    + _choices(inertia_names),
+                )
+            )
+        return problems
+
+    def _topology_problems(self) -> list[tuple[Loc, str]]:
+        problems: list[tuple[Loc, str]] = []
+        kinds = [item.kind for item in self.line]
+        n_inertia = kinds.count("inertia")
+        if n_inertia < 2:
+            problems.append(
+                (
+                    ("line",),
+                    f"the line needs at least two inertia items (prime mover and propeller), got {n_inertia}",
+                )
+            )
+        if kinds[0] != "inertia":
+            problems.append(
+                (("line", 0, kinds[0]), "the line must start with an inertia (the prime mover side)")
+            )
+        if kinds[-1] != "inertia":
+            problems.append(
+                (("line", len(kinds) - 1, kinds[-1]), "the line must end with an inertia (the propeller)")
+            )
+        pm = self.prime_mover_index()
+        prop = self.propeller_index()
+        if pm is not None and prop is not None and pm > prop:
+            problems.append((("prime_mover", "node"), "the prime-mover node must come before the propeller"))
+        elif pm is not None and prop is not None and "cardan" in kinds[pm:prop]:
+            # a joint in a rigid drive train carries no spring torque and has no torsional dynamics of
+            # its own: the model would be degenerate (a rigid line without joint is only warned about)
+            if not any(k in SPRING_KINDS for k in kinds[pm:prop]):
+                j = pm + kinds[pm:prop].index("cardan")
+                problems.append(
+                    (
+                        ("line", j, "cardan"),
+                        "this Cardan joint sits in a rigid line: there is no shaft, coupling or clutch "
+                        "between the "
+                        "prime mover and the propeller, so the joint carries no spring torque "
+                        "(degenerate model)",
+                    )
+                )
+        # Cardan joints: more than two joints in one rigid group (no spring between) is not a double Cardan
+        run: list[int] = []
+        for i, k in enumerate([*kinds, "shaft"]):
+            if k == "cardan":
+                run.append(i)
+            elif k in SPRING_KINDS or k == "gear":
+                if len(run) > 2:
+                    problems.append(
+                        (
+                            ("line", run[2], "cardan"),
+                            "more than two Cardan joints without a spring between them: "
+                            "only single and double Cardans are modelled",
+                        )
+                    )
+                run = []
+        # a dynamic inclination needs the lever arm of the ice bending moment
+        has_dynamic = any(
+            item.cardan is not None and item.cardan.inclination.mode == "dynamic" for item in self.line
+        )
+        if has_dynamic and self.analysis.ice_bending.enabled and self.propeller.distance_to_joint is None:
+            problems.append(
+                (
+                    ("propeller", "distance_to_joint"),
+                    "a Cardan joint with a dynamic inclination needs "
+                    "propeller.distance_to_joint for the ice bending moment (or set "
+                    "analysis.ice_bending.enabled: false)",
+                )
+            )
+        return problems
+
+    def _speed_problems(self) -> list[tuple[Loc, str]]:
+        problems: list[tuple[Loc, str]] = []
+        ratio = self.gear_ratio()
+        op = self.operation
+        # MCR of the reference shaft implied by the prime mover and the gears
+        implied_mcr = self.prime_mover.rated_speed / (ratio if op.reference == "propeller" else 1.0)
+        if op.mcr_speed is not None and abs(op.mcr_speed - implied_mcr) > 5e-3 * implied_mcr:
+            problems.append(
+                (
+                    ("operation", "mcr_speed"),
+                    f"mcr_speed ({_rpm(op.mcr_speed)}) contradicts prime_mover.rated_speed / gear ratio "
+                    f"({_rpm(implied_mcr)} on the {op.reference} shaft)",
+                )
+            )
+        mcr = self.mcr_speed()
+        if op.speed_min >= mcr:
+            problems.append(
+                (("operation", "speed_min"), f"speed_min must be below the MCR speed ({_rpm(mcr)})")
+            )
+        if op.bollard_speed is not None and self.propeller.bollard_speed is not None:
+            prop_bollard = op.bollard_speed / (1.0 if op.reference == "propeller" else ratio)
+            if abs(prop_bollard - self.propeller.bollard_speed) > 5e-3 * self.propeller.bollard_speed:
+                problems.append(
+                    (
+                        ("operation", "bollard_speed"),
+                        "operation.bollard_speed and propeller.bollard_speed describe the same point but "
+                        "differ "
+                        f"({_rpm(prop_bollard)} vs {_rpm(self.propeller.bollard_speed)} at the propeller)",
+                    )
+                )
+        grid = self.analysis.speeds
+        if grid.stop_percent is not None:
+            # resolve '105 %' against the MCR speed of the reference shaft
+            self.analysis.speeds = grid.model_copy(update={"stop": grid.stop_percent / 100.0 * mcr})
+            self.analysis.speeds._stop_percent = grid.stop_percent
+            grid = self.analysis.speeds
+        start = grid.start if grid.start is not None else op.speed_min
+        stop = grid.stop if grid.stop is not None else (op.speed_max if op.speed_max is not None else mcr)
+        if start >= stop:
+            problems.append(
+                (
+                    ("analysis", "speeds", "to" if grid.stop is not None else "from"),
+                    f"the speed range is empty: from {_rpm(start)} is not below to {_rpm(stop)}",
+                )
+            )
+        return problems
+
+    # ---- convenience accessors used by later stages -------------------------------------------------
     def elements(self) -> list[tuple[str, BaseModel]]:
         """(kind, element) in line order."""
         return [(item.kind, item.element) for item in self.line]
+
+    def gear_ratio(self) -> float:
+        """Product of the ratios (input speed / output speed) of every gear in the line [-]."""
+        ratio = 1.0
+        for item in self.line:
+            if item.gear is not None:
+                ratio *= item.gear.ratio
+        return ratio
+
+    def propeller_mcr_speed(self) -> float:
+        """Propeller speed at MCR [rad/s] = prime_mover.rated_speed / product of gear ratios."""
+        return self.prime_mover.rated_speed / self.gear_ratio()
+
+    def mcr_speed(self) -> float:
+        """MCR speed of the shaft named by ``operation.reference`` [rad/s].
+
+        ``operation.mcr_speed`` if given, else ``rated_speed`` (divided by the gear ratio for the propeller).
+        """
+        if self.operation.mcr_speed is not None:
+            return self.operation.mcr_speed
+        if self.operation.reference == "propeller":
+            return self.propeller_mcr_speed()
+        return self.prime_mover.rated_speed
+
+    def propeller_index(self) -> int | None:
+        """Index in ``line`` of the propeller inertia (None if the node names no inertia)."""
+        for i, item in enumerate(self.line):
+            if item.inertia is not None and item.inertia.name == self.propeller.node:
+                return i
+        return None
+
+    def prime_mover_index(self) -> int | None:
+        """Index in ``line`` of the inertia the prime-mover torque acts on (default: the first inertia)."""
+        for i, item in enumerate(self.line):
+            if item.inertia is not None and (
+                self.prime_mover.node is None or item.inertia.name == self.prime_mover.node
+            ):
+                return i
+        return None
+
+    # ---- identity ---------------------------------------------------------------------------------
+    def canonical_json(self) -> str:
+        """The validated spec as canonical JSON: YAML key names, sorted keys, SI floats written by repr.
+
+        Two files that differ only in formatting, comments, key order or units (``110 mm`` vs ``0.11``)
+        give the same text; it is the basis of :meth:`digest` and of the result cache.
+        """
+        data = self.model_dump(mode="json", by_alias=True)
+        return json.dumps(data, sort_keys=True, separators=(",", ":"), ensure_ascii=False, allow_nan=False)
+
+    def digest(self) -> str:
+        """SHA-256 (hex) of :meth:`canonical_json`."""
+        return hashlib.sha256(self.canonical_json().encode("utf-8")).hexdigest()
+
+    @property
+    def source_sha256(self) -> str | None:
+        """SHA-256 (hex) of the raw bytes of the file this spec was loaded from (None if built in Python)."""
+        return self._source_sha256
+
+    @property
+    def source_file(self) -> str | None:
+        """Name of the file this spec was loaded from, as given to the loader (None if built in Python)."""
+        return self._source_file
+
+    @property
+    def warnings(self) -> list[Any]:
+        """Warnings (``shaftcheck.errors.Issue`` with severity 'warning') found when the spec was loaded."""
+        return list(self._warnings)
+
+
+def _rpm(omega: float) -> str:
+    return f"{omega * 60.0 / (2.0 * math.pi):.6g} rpm"
+
+
+def _choices(names: list[str]) -> str:
+    return f" (inertias: {', '.join(repr(n) for n in names)})" if names else ""
+
+
+__all__ = [
+    "ELEMENT_KINDS",
+    "FSICR_CLASSES",
+    "POLAR_CLASSES",
+    "RULE_SETS",
+    "SCHEMA_VERSION",
+    "SPRING_KINDS",
+    "Analysis",
+    "BladeRoot",
+    "CardanElement",
+    "ClutchElement",
+    "Control",
+    "CouplingElement",
+    "DampingSpec",
+    "FieldError",
+    "GearElement",
+    "Harmonic",
+    "IceBending",
+    "Inclination",
+    "InertiaElement",
+    "LineItem",
+    "Material",
+    "ModalDamping",
+    "Operation",
+    "PrimeMover",
+    "Propeller",
+    "RayleighDamping",
+    "RelativeDamping",
+    "ShaftElement",
+    "Spec",
+    "SpeedGrid",
+    "StrictModel",
+    "TorqueCurve",
+    "Vessel",
+]

@@ -1,0 +1,234 @@
+"""Orchestration of the stages (DESIGN §2): spec -> model -> plan -> scan.
+
+This module sits above the stages and composes them; the stages themselves do not import one another
+upward (the solver sees arrays only, the scan sees the solver and its own plan data). The CLI and the
+public API (``shaftcheck.make_plan``, ``shaftcheck.run_scan``) call these functions.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import asdict
+from typing import Any
+
+import numpy as np
+
+from shaftcheck import excitation as exc
+from shaftcheck._version import __version__
+from shaftcheck.model.compiled import coordinate_speed_ratios, system_arrays
+from shaftcheck.model.shaftline import ShaftLine
+from shaftcheck.scan.plan import (
+    QUICK_PHASE_STEP_DEG,
+    QUICK_SPEED_FACTOR,
+    RPM,
+    CasePlan,
+    ScanPlan,
+    automatic_dt,
+    merge_speeds,
+    phases,
+    range_speeds,
+    refined_speeds,
+    speed_point,
+)
+from shaftcheck.scan.result import ScanResult
+from shaftcheck.scan.runner import ProgressFn, ScanInputs, run_units
+from shaftcheck.solver.run import SOLVER_VERSION, SolverSettings
+from shaftcheck.solver.system import IceInput
+from shaftcheck.spec.schema import Spec
+
+# table step for the ice loads handed to the solver: 0.05 deg. Linear interpolation of a half-sine of
+# 30 deg contact (the shortest rule pulse) on this grid errs by (pi*0.05/30)^2/8 = 3.4e-6 of its peak;
+# the kinks (pulse ends, ramp knees) are grid points, so they are exact.
+ICE_TABLE_STEP = 2 * math.pi / 7200
+
+
+def _cases(spec: Spec) -> list[int]:
+    return [1, 2, 3, 4] if spec.analysis.cases == "all" else sorted(set(spec.analysis.cases))
+
+
+def _betas(spec: Spec, line: ShaftLine) -> list[float]:
+    if not line.joints:
+        return [0.0]
+    if spec.analysis.inclinations:
+        return [float(b) for b in spec.analysis.inclinations]
+    return [float(line.joints[-1].beta0)]
+
+
+def highest_frequency(spec: Spec, line: ShaftLine, betas: list[float]) -> float:
+    """Highest natural frequency retained for the automatic time step [Hz]: the highest mode of the
+    linearised line over the inclinations, or ``analysis.max_frequency`` when that is lower."""
+    from shaftcheck.model.modes import modal_analysis
+
+    f = 0.0
+    for b in betas:
+        res = modal_analysis(line, beta=b if line.joints else None)
+        f = max(f, float(np.max(res.natural_frequencies_hz)))
+    if spec.analysis.max_frequency is not None:
+        f = min(f, float(spec.analysis.max_frequency))
+    return f
+
+
+def speed_grid(spec: Spec, line: ShaftLine, quick: bool = False) -> tuple[list[tuple[float, str, str]], list[str]]:
+    """(rpm, kind, label) of every propeller speed of the scan, and notes on how they were chosen."""
+    from shaftcheck.model.assemble import operating_speed_range, reference_to_propeller_speed
+    from shaftcheck.model.campbell import campbell
+
+    notes: list[str] = []
+    lo, hi = operating_speed_range(spec, line)
+    mcr = line.propeller.rated_speed
+    grid = spec.analysis.speeds
+    start = reference_to_propeller_speed(spec, line, grid.start) if grid.start is not None else lo
+    stop = hi
+    if grid.stop is not None:
+        stop = _speed_stop(spec, line, grid.stop, mcr)
+    step = reference_to_propeller_speed(spec, line, grid.step) * (QUICK_SPEED_FACTOR if quick else 1)
+    pts = [(r, "range", f"{r:.1f} rpm") for r in range_speeds(start / RPM, stop / RPM, step / RPM)]
+    pts.append((mcr / RPM, "mcr", "MCR"))
+    wb = exc.propeller_bollard_speed(spec)
+    if spec.propeller.pitch == "fixed" and wb is not None:
+        pts.append((wb / RPM, "bollard", "MCR bollard"))
+    elif spec.propeller.pitch == "fixed":
+        notes.append("fixed-pitch propeller without a bollard speed: the bollard condition is not scanned")
+    # Campbell crossings of the blade orders inside the scanned range, refined (just below/at/above)
+    cb = campbell(line, (0.5 * start, 1.25 * max(stop, mcr)), operating_range=(lo, hi))
+    above_mcr = False
+    for c in cb.crossings:
+        if c.source != "blade":
+            continue
+        if start <= c.speed <= max(stop, mcr):
+            for r in refined_speeds(c.rpm, start / RPM, max(stop, mcr) / RPM):
+                pts.append((r, "resonance", f"{c.order_label} x mode {c.mode_name} ({c.rpm:.1f} rpm)"))
+        if mcr < c.speed <= 1.05 * mcr or (c.multiple == 1 and mcr < c.speed <= 1.2 * mcr):
+            above_mcr = True
+    if above_mcr and stop < 1.05 * mcr:
+        pts.append((1.05 * mcr / RPM, "105%", "105 % MCR"))
+        notes.append("a blade-order resonance lies just above MCR: speeds up to 105 % of MCR are included "
+                     "(FSICR 2017 605.6(4))")
+    merged = merge_speeds(pts, tol_rpm=0.25 * step / RPM if not quick else 0.5 * step / RPM)
+    return merged, notes
+
+
+def _speed_stop(spec: Spec, line: ShaftLine, stop: float, mcr: float) -> float:
+    """Propeller speed [rad/s] of ``analysis.speeds.to`` (rad/s of the reference shaft, already resolved
+    from a percentage of MCR by the spec)."""
+    from shaftcheck.model.assemble import reference_to_propeller_speed
+
+    return reference_to_propeller_speed(spec, line, float(stop))
+
+
+def make_plan(spec: Spec, line: ShaftLine, quick: bool = False) -> ScanPlan:
+    """The scan plan of a validated spec and its model (rule data, speeds, phases, inclinations, dt).
+
+    ``quick`` gives a documented coarser scan for design iteration: phases every 10 deg and a speed
+    step three times the spec's; the results say that they came from it."""
+    from shaftcheck.rules import load_ruleset
+
+    rs = load_ruleset(spec.vessel.rules)
+    q_max = exc.q_max_for_spec(spec, rs).value
+    cases = []
+    for case in _cases(spec):
+        mp = exc.milling_for_spec(spec, case, rs)
+        cases.append(CasePlan(
+            case=case, q_max=q_max, cq=mp.cq, alpha=mp.alpha_i, n_q=mp.n_q, trains=mp.trains,
+            train_shift=mp.train_shift, blades=mp.blades,
+            milling={k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(mp).items()},
+        ))
+    betas = _betas(spec, line)
+    speeds_raw, notes = speed_grid(spec, line, quick)
+    gear = 1.0 / line.speed_ratio(line.propeller.body)  # motor speed / propeller speed
+    q_rated = line.propeller.torque_at_rated
+    w_rated = line.propeller.rated_speed
+    bollard = None
+    wb = exc.propeller_bollard_speed(spec)
+    if wb is not None:
+        from shaftcheck.solver.dynamics import torque_limit
+
+        t_lim, _ = torque_limit(wb * gear, np.array(line.prime_mover.torque_curve, dtype=float).reshape(-1, 2))
+        bollard = (wb, t_lim * gear)  # all available torque absorbed by the propeller at the bollard speed
+    speeds = [speed_point(r, k, lab, gear, q_rated, w_rated, bollard if k == "bollard" else None)
+              for r, k, lab in speeds_raw]
+    a = spec.analysis
+    if a.dt == "auto":
+        f_max = highest_frequency(spec, line, betas)
+        dt = [[automatic_dt(f_max, cp.alpha, sp.prop_speed, a.steps_per_period, a.steps_per_pulse)
+               for sp in speeds] for cp in cases]
+    else:
+        f_max = 0.0
+        dt = [[float(a.dt) for _ in speeds] for _ in cases]
+    torque_scale = max(q_max, q_rated, 1.0)
+    settings = {
+        "coupling": a.coupling, "coupling_tol": a.coupling_tol if not quick else max(a.coupling_tol, 1e-6),
+        "tol_q": 1e-9, "tol_r": 1e-7, "torque_scale": torque_scale, "max_newton": 25, "max_coupling": 50,
+        "settle_revolutions": a.settle_revolutions, "tail_revolutions": a.tail_revolutions,
+        "min_prop_speed": 0.0,
+    }
+    if quick:
+        notes.append(f"quick scan: phases every {QUICK_PHASE_STEP_DEG:g} deg, speed step x{QUICK_SPEED_FACTOR}, "
+                     "coupling tolerance 1e-6; not for submission")
+    bend = exc.bending_for_spec(spec, rs).to_dict()
+    if quick:
+        phase_list = phases(QUICK_PHASE_STEP_DEG)
+    else:
+        phase_list = phases(math.degrees(a.phase_step))
+    return ScanPlan(
+        cases=cases, speeds=speeds, phases_deg=phase_list, betas=betas, dt=dt, settings=settings, bending=bend,
+        quick=quick, notes=notes, f_max=f_max,
+    )
+
+
+def ice_input(plan: ScanPlan, case_index: int) -> IceInput:
+    """The solver's ice table of one case (the bending moment does not depend on beta)."""
+    from shaftcheck.excitation.bending import BendingParameters
+    from shaftcheck.excitation.milling import MillingParameters
+
+    cp = plan.cases[case_index]
+    m = dict(cp.milling)
+    m["notes"] = tuple(m.get("notes", ()))
+    params = MillingParameters(**m)
+    b = {k: v for k, v in plan.bending.items() if k != "radius"}
+    bending = BendingParameters(**b)
+    tables = exc.ice_tables(cp.case, params, cp.q_max, bending, dphi=ICE_TABLE_STEP)
+    return IceInput(dphi=tables.dphi, torque=tables.torque, bend_c=tables.bend_c, bend_s=tables.bend_s)
+
+
+def scan_inputs(line: ShaftLine, plan: ScanPlan) -> ScanInputs:
+    sysa = system_arrays(line)
+    ratios = coordinate_speed_ratios(line)
+    ice = {}
+    for c in range(len(plan.cases)):
+        table = ice_input(plan, c)
+        for b in range(len(plan.betas)):
+            ice[(c, b)] = table
+    return ScanInputs(system=sysa, coord_ratios=ratios, plan=plan, ice=ice)
+
+
+def model_digest(line: ShaftLine) -> str:
+    import hashlib
+    import json
+
+    return hashlib.sha256(json.dumps(line.to_dict(), sort_keys=True, default=str).encode()).hexdigest()
+
+
+def run_scan(
+    line: ShaftLine,
+    plan: ScanPlan,
+    executor: str = "processes",
+    workers: int | None = None,
+    cache_dir: str | os.PathLike[str] | None = None,
+    dask_address: str | None = None,
+    progress: ProgressFn | None = None,
+    meta: dict[str, Any] | None = None,
+) -> ScanResult:
+    """Run the whole grid and assemble the ScanResult (bit-identical whatever the executor)."""
+    inputs = scan_inputs(line, plan)
+    units, stats = run_units(inputs, model_digest(line), executor=executor, workers=workers, cache_dir=cache_dir,
+                             dask_address=dask_address, progress=progress)
+    info = {"solver_version": SOLVER_VERSION, "shaftcheck_version": __version__, "run": stats, **(meta or {})}
+    dyn = list(line.dynamic_joints)
+    return ScanResult.assemble(plan, units, [s.name for s in line.springs], [j.name for j in line.joints], dyn,
+                               meta=info)
+
+
+def solver_settings(plan: ScanPlan, case_index: int, speed_index: int) -> SolverSettings:
+    return SolverSettings(dt=plan.dt[case_index][speed_index], **plan.settings)

@@ -1,0 +1,112 @@
+"""The annotated starter spec written by ``shaftcheck init``.
+
+It is a complete, valid spec (tests/test_spec_cli.py validates it) for a small electric FSICR IA line
+without a Cardan joint; the optional blocks (Cardan joints, gear, clutch, global damping) are shown
+commented out. Every quantity carries its unit so that the file reads unambiguously.
+"""
+
+from __future__ import annotations
+
+STARTER_SPEC = """\
+# shaftcheck input file (schema 1) -- a starter to edit.
+#
+# Quantities: a bare number is read in the unit the field documents (rpm, deg, kW, MPa, m, kg*m^2,
+# N*m, N*m/rad ...; see docs/input.md), or write the unit: "110 mm", "2.1 MN*m/rad", "750 rpm".
+# Unknown keys are errors, so a typo never goes unnoticed. Check the file with:
+#     shaftcheck validate vessel.yaml
+# The numbers below describe a small illustrative electric line; replace every one with your data.
+schema: 1
+
+vessel:
+  name: My Vessel                 # printed on the dossier
+  ice_class: IA                   # IA Super, IA, IB, IC (FSICR) or PC1 ... PC7 (IACS UR I3)
+  rules: fsicr-2017               # fsicr-2017 for Baltic classes, iacs-ur-i3-rev2 for Polar Classes
+  revision: "0"
+
+propeller:
+  diameter: 1.2 m                 # D
+  hub_diameter: 0.36 m            # d at the propeller plane (must be < D)
+  blades: 4                       # Z, 3 to 6
+  pitch_07: 1.1 m                 # P0.7 at MCR, free running
+  expanded_area_ratio: 0.60
+  kind: open                      # open or ducted
+  pitch: fixed                    # fixed or controllable
+  node: propeller                 # the line inertia that is the propeller (the last one)
+  entrained_water: 3.75 kg*m^2    # added to the propeller inertia
+  # bollard_speed: 696 rpm        # the rule's n for Q_max; default from the rule (rules.md 1.2)
+  # torque_at_rated: 7.64 kN*m    # free-running propeller torque at MCR; default P / omega
+
+prime_mover:
+  kind: electric_motor            # electric_motor, diesel or turbine
+  rated_power: 600 kW
+  rated_speed: 750 rpm
+  node: motor                     # the line inertia the torque acts on (default: the first)
+  max_torque: 9.17 kN*m           # peak motor torque Q_motor
+  torque_curve:                   # maximum torque against speed, linear between points
+    - [0 rpm, 9.17 kN*m]
+    - [750 rpm, 9.17 kN*m]
+    - [900 rpm, 7.64 kN*m]
+  control: {mode: speed, kp: 570 N*m*s/rad, ki: 2570 N*m/rad}   # PI speed loop
+  # harmonics:                    # diesel: standard steady-state excitation
+  #   - {order: 4, amplitude: 20 kN*m, phase: 0 deg}
+
+line:                             # ordered from the prime mover to the propeller
+  - inertia: {name: motor, J: 40 kg*m^2}
+  - shaft:
+      name: motor shaft
+      length: 0.5 m
+      d: 130 mm
+      material: {uts: 900 MPa, yield: 650 MPa, kind: alloy}
+      section: other              # intermediate, thrust, propeller, stern_tube or other
+      damping: {dynamic_magnifier: 60}
+  - inertia: {name: coupling primary, J: 1.6 kg*m^2}
+  - coupling:
+      name: elastic coupling
+      k: 1.5 MN*m/rad             # dynamic torsional stiffness (maker's data)
+      damping: {psi: 0.9}         # one of c, loss_factor, psi, dynamic_magnifier
+      T_KN: 25 kN*m
+      T_Kmax: 75 kN*m
+  - inertia: {name: coupling secondary, J: 1.2 kg*m^2}
+  # A double Cardan shaft would go here, e.g.:
+  # - cardan:
+  #     name: UJ1
+  #     beta: 5 deg
+  #     yokes_J: [0.45 kg*m^2, 0.45 kg*m^2]
+  #     spider_I: [0.012 kg*m^2, 0.012 kg*m^2, 0.024 kg*m^2]
+  #     T_rated: 28 kN*m
+  #     T_peak: 90 kN*m
+  # - shaft: {name: cardan tube, length: 1.6 m, d: 193.7 mm, d_i: 171.7 mm,
+  #           material: {uts: 770 MPa, yield: 690 MPa}, section: other}
+  # - cardan:
+  #     name: UJ2
+  #     beta: 5 deg
+  #     yokes_J: [0.45 kg*m^2, 0.45 kg*m^2]
+  #     spider_I: [0.012 kg*m^2, 0.012 kg*m^2, 0.024 kg*m^2]
+  #     inclination: {mode: dynamic, k_beta: 2.8 MN*m/rad, J_beta: 1100 kg*m^2, c_beta: 5550 N*m*s/rad}
+  #   (a dynamic inclination also needs propeller.distance_to_joint)
+  # A gear stage:  - gear: {name: gearbox, ratio: 3.7, J_in: 12 kg*m^2, J_out: 240 kg*m^2}
+  # A clutch:      - clutch: {name: clutch, k: 20 MN*m/rad, static_friction_torque: 60 kN*m}
+  - shaft:
+      name: propeller shaft
+      length: 3.0 m
+      d: 150 mm
+      material: {uts: 900 MPa, yield: 650 MPa, kind: alloy}
+      section: propeller
+      ck: 0.55
+      damping: {dynamic_magnifier: 60}
+  - inertia: {name: propeller, J: 15 kg*m^2}
+
+# damping:                        # optional global damping on top of the element dampers
+#   modal: {zeta: 0.02}
+
+operation:
+  speed_min: 300 rpm              # lowest continuous speed
+  speed_max: 750 rpm              # highest continuous speed (default MCR)
+  reference: propeller            # the speeds refer to the propeller (or prime_mover) shaft
+
+analysis:
+  cases: all                      # rule ice-excitation cases 1-4
+  speeds: {from: 300 rpm, to: 105 %, step: 15 rpm}   # 'to' may be a percentage of MCR
+  phase_step: 1 deg               # ice start-phase scan
+  dt: auto
+"""
