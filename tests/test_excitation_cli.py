@@ -1,0 +1,138 @@
+"""`shaftcheck excitation FILE` through the real spec loader (Typer CliRunner)."""
+
+from __future__ import annotations
+
+import copy
+import csv
+import json
+import math
+from pathlib import Path
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from shaftcheck.cli import app
+from shaftcheck.excitation.loads import q_max_for_spec
+from shaftcheck.spec.schema import Spec
+
+runner = CliRunner()
+
+SPEC = {
+    "schema": 1,
+    "vessel": {"name": "Test Tug", "ice_class": "IA Super", "rules": "fsicr-2017"},
+    "propeller": {
+        "diameter": 1.2,
+        "hub_diameter": 0.36,
+        "blades": 5,
+        "pitch_07": 1.1,
+        "kind": "open",
+        "pitch": "fixed",
+        "node": "propeller",
+        "distance_to_joint": 1.6,
+    },
+    "prime_mover": {"kind": "electric_motor", "rated_power": 600, "rated_speed": 750},
+    "line": [
+        {"inertia": {"name": "motor", "J": 28}},
+        {"shaft": {"name": "motor shaft", "length": 1.0, "d": 0.11, "material": {"uts": 600, "yield": 360}}},
+        {"gear": {"name": "gearbox", "ratio": 2.5}},
+        {
+            "shaft": {
+                "name": "propeller shaft",
+                "length": 2.0,
+                "d": 0.15,
+                "material": {"uts": 600, "yield": 360},
+            }
+        },
+        {"inertia": {"name": "propeller", "J": 40}},
+    ],
+    "operation": {"speed_min": 100},
+}
+
+
+@pytest.fixture()
+def spec_file(tmp_path: Path) -> Path:
+    p = tmp_path / "vessel.yaml"
+    p.write_text(yaml.safe_dump(SPEC, sort_keys=False), encoding="utf-8")
+    return p
+
+
+def _expected_q_max() -> float:
+    return q_max_for_spec(Spec.model_validate(copy.deepcopy(SPEC))).value
+
+
+def test_excitation_json(spec_file: Path) -> None:
+    r = runner.invoke(app, ["excitation", str(spec_file), "--json"])
+    assert r.exit_code == 0, r.output
+    data = json.loads(r.stdout)
+    q = data["q_max"]
+    # n = n_n = 750/2.5 = 300 rpm (FP, electric motor); D = 1.2 <= 1.8*1.75: small branch
+    assert q["value"] == pytest.approx(_expected_q_max(), rel=1e-12)
+    assert q["branch"] == "small" and q["n_rev_per_s"] == pytest.approx(5.0, rel=1e-12)
+    cases = {c["case"]: c for c in data["cases"]}
+    assert set(cases) == {1, 2, 3, 4}
+    # rules.md §1.7 peaks for Z = 5; IA Super: N_Q = 3.5 (1260 deg). Hand count of pulse starts < 1260 deg:
+    # first train i*72 + m*360 -> 4+4+4+3+3 = 18 (Z*N_Q = 17.5); second block (case 3) 36 + i*72 + m*360
+    # -> 4+4+3+3+3 = 17, so case 3 has 35 pulses
+    assert cases[1]["peak_over_q_max"] == pytest.approx(0.75, abs=5e-4)
+    assert cases[2]["peak_over_q_max"] == pytest.approx(1.338, abs=5e-4)
+    assert cases[3]["peak_over_q_max"] == pytest.approx(0.5, abs=5e-4)
+    assert cases[1]["n_q"] == 3.5 and cases[1]["impacts"] == 18 and cases[3]["impacts"] == 35
+    assert any("not an integer" in n for n in cases[1]["notes"])
+
+
+def test_excitation_human_plot_and_csv(spec_file: Path, tmp_path: Path) -> None:
+    png, svg, out_csv = tmp_path / "ice.png", tmp_path / "ice.svg", tmp_path / "ice.csv"
+    r = runner.invoke(app, ["excitation", str(spec_file), "--plot", str(png), "--csv", str(out_csv)])
+    assert r.exit_code == 0, r.output
+    flat = " ".join(r.output.split())
+    assert "small diameter" in flat and "10.9" in flat and "Q_max =" in flat
+    assert f"{_expected_q_max() / 1e3:.4g} kN*m" in flat
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with out_csv.open(newline="") as f:
+        rows = list(csv.reader(f))
+    assert rows[0] == ["phi_deg", "case1_torque_Nm", "case2_torque_Nm", "case3_torque_Nm", "case4_torque_Nm"]
+    assert len(rows) == 1 + 3.5 * 3600 + 1  # 0.1 deg grid over 3.5 revolutions, both ends
+    assert float(rows[-1][0]) == pytest.approx(1260.0, abs=1e-9)
+    peak2 = max(float(row[2]) for row in rows[1:])
+    assert peak2 / _expected_q_max() == pytest.approx(2 * math.cos(36 / 135 * math.pi), abs=1e-4)
+    r = runner.invoke(app, ["excitation", str(spec_file), "--case", "2", "--plot", str(svg), "--json"])
+    assert r.exit_code == 0, r.output
+    assert [c["case"] for c in json.loads(r.stdout)["cases"]] == [2]
+    assert svg.read_text(encoding="utf-8").lstrip().startswith("<?xml")
+
+
+def test_excitation_speed_option(spec_file: Path) -> None:
+    r = runner.invoke(app, ["excitation", str(spec_file), "--speed", "200", "--json"])
+    assert r.exit_code == 0, r.output
+    q = json.loads(r.stdout)["q_max"]
+    # Q_max ~ n^0.17 at fixed geometry (closed form)
+    assert q["value"] / _expected_q_max() == pytest.approx((200 / 300) ** 0.17, rel=1e-12)
+    assert "speed given" in q["speed"]["basis"]
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--case", "5"], "--case"),
+        (["--speed", "-3"], "--speed"),
+        (["--plot", "out.pdf"], ".png or .svg"),
+    ],
+)
+def test_excitation_bad_options_exit_2(spec_file: Path, args: list[str], message: str) -> None:
+    r = runner.invoke(app, ["excitation", str(spec_file), *args, "--json"])
+    assert r.exit_code == 2
+    data = json.loads(r.stdout)
+    assert data["ok"] is False and message in data["error"]
+
+
+def test_excitation_bad_spec_exit_2(tmp_path: Path) -> None:
+    bad = copy.deepcopy(SPEC)
+    bad["propeller"]["blades"] = 9
+    p = tmp_path / "bad.yaml"
+    p.write_text(yaml.safe_dump(bad, sort_keys=False), encoding="utf-8")
+    r = runner.invoke(app, ["excitation", str(p), "--json"])
+    assert r.exit_code == 2
+    assert json.loads(r.stdout)["ok"] is False
+    r = runner.invoke(app, ["excitation", str(p)])
+    assert r.exit_code == 2 and "Traceback" not in r.output
