@@ -75,6 +75,9 @@ class Spring:
     static_friction_torque: float | None = None
     material_kind: str = "carbon"
     elements: tuple[str, ...] = ()
+    # kind 'condensed': the original springs in series (each with its own k, c and rule data, a/b set
+    # to this spring's ends). A massless node transmits the same torque through every part.
+    parts: tuple[Spring, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -142,6 +145,9 @@ class ShaftLine:
     prime_mover: PrimeMoverModel
     propeller: PropellerModel
     notes: tuple[str, ...] = field(default=())  # modelling decisions worth printing (condensations, ...)
+    # global (modal or Rayleigh) viscous damping on the torsional coordinates q[:n_torsional],
+    # n_torsional x n_torsional, N*m*s/rad; None when the spec asks for none (assemble.py, damping.py)
+    global_damping: tuple[tuple[float, ...], ...] | None = None
 
     # ---- coordinates -------------------------------------------------------------------------------
     @property

@@ -1,0 +1,171 @@
+"""Damping of the mass-elastic model: relative-damping conversions and global damping matrices.
+
+Marine torsional-vibration data give the relative (internal) damping of a shaft or a flexible
+coupling in one of four forms: a viscous coefficient c, a loss factor eta, a relative damping psi
+(energy dissipated per cycle over the elastic energy) or a dynamic magnifier M. A time-domain model
+needs viscous coefficients, so the last three are converted at a reference circular frequency.
+Global damping (a modal damping ratio for every elastic mode, or Rayleigh damping) is added as a
+matrix on the torsional coordinates.
+
+Sources: shaftcheck docs/theory.md §3.3 (derivations in our own words); the conversion rules
+eta = psi / (2 pi) = 1 / M and c = eta k / omega are the usual marine TVC conventions, and
+openTorsion (Aalto-Arotor/openTorsion, ``ICE_example.py``) implements relative damping the same way
+(c_r = d / omega times the element stiffness matrix).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+
+def loss_factor_from_psi(psi: float) -> float:
+    """Loss factor from the relative damping psi (energy ratio): eta = psi / (2 pi).
+
+    Parameters
+    ----------
+    psi : relative damping, dissipated energy per cycle / maximum elastic energy [-]
+
+    Returns
+    -------
+    eta : loss factor [-]
+
+    Source: docs/theory.md §3.3 (a viscous element dissipates pi c omega x^2 per cycle, the elastic
+    energy is k x^2 / 2, so psi = 2 pi c omega / k = 2 pi eta).
+    """
+    return psi / (2.0 * math.pi)
+
+
+def loss_factor_from_magnifier(magnifier: float) -> float:
+    """Loss factor from the dynamic magnifier M: eta = 1 / M.
+
+    Parameters
+    ----------
+    magnifier : dynamic magnifier, resonant amplitude over static deflection [-], > 0
+
+    Returns
+    -------
+    eta : loss factor [-]
+
+    Source: docs/theory.md §3.3 (a single-degree-of-freedom oscillator with loss factor eta has a
+    resonant magnification 1/eta = 1/(2 zeta)).
+    """
+    return 1.0 / magnifier
+
+
+def viscous_from_loss_factor(eta: float, k: float, omega_ref: float) -> float:
+    """Equivalent viscous coefficient of a hysteretic element: c = eta k / omega_ref.
+
+    Parameters
+    ----------
+    eta : loss factor [-]
+    k : stiffness of the element [N*m/rad]
+    omega_ref : circular frequency at which the dissipation is matched [rad/s], > 0
+
+    Returns
+    -------
+    c : viscous coefficient [N*m*s/rad]
+
+    The viscous element dissipates the same energy per cycle as the hysteretic one only at
+    ``omega_ref``: above it the viscous model over-damps, below it under-damps (docs/theory.md §3.3).
+    """
+    if omega_ref <= 0.0:
+        raise ValueError("the reference frequency for the damping conversion must be positive")
+    return eta * k / omega_ref
+
+
+def series_stiffness(ks: Sequence[float]) -> float:
+    """Stiffness of springs in series through massless nodes: 1/k = sum 1/k_i [N*m/rad].
+
+    Parameters
+    ----------
+    ks : stiffnesses k_i [N*m/rad], all > 0
+    """
+    return 1.0 / sum(1.0 / k for k in ks)
+
+
+def series_damping(ks: Sequence[float], cs: Sequence[float]) -> float:
+    """Viscous coefficient of Kelvin–Voigt elements (k_i, c_i) in series: c = k^2 sum c_i / k_i^2.
+
+    Parameters
+    ----------
+    ks : stiffnesses k_i [N*m/rad], > 0
+    cs : viscous coefficients c_i [N*m*s/rad], >= 0
+
+    Returns
+    -------
+    c : viscous coefficient of the equivalent single element [N*m*s/rad]
+
+    The series chain has the compliance sum 1/(k_i + j omega c_i) = sum (1/k_i)(1 - j omega c_i/k_i)
+    + O((omega c/k)^2); a single element (k, c) has (1/k)(1 - j omega c / k). Matching both terms
+    gives 1/k = sum 1/k_i and c / k^2 = sum c_i / k_i^2, at every frequency to first order in the
+    loss factor (docs/theory.md §3.2). Equivalently, the loss factors combine weighted by compliance.
+    """
+    k = series_stiffness(ks)
+    return k * k * sum(c / (ki * ki) for ki, c in zip(ks, cs, strict=True))
+
+
+def rayleigh_coefficients(omega1: float, zeta1: float, omega2: float, zeta2: float) -> tuple[float, float]:
+    """Rayleigh coefficients (a, b) of C = a M + b K that give zeta1 at omega1 and zeta2 at omega2.
+
+    zeta(omega) = a / (2 omega) + b omega / 2, so
+    a = 2 omega1 omega2 (zeta1 omega2 - zeta2 omega1) / (omega2^2 - omega1^2),
+    b = 2 (zeta2 omega2 - zeta1 omega1) / (omega2^2 - omega1^2).
+
+    Parameters
+    ----------
+    omega1, omega2 : circular frequencies [rad/s], distinct and > 0
+    zeta1, zeta2 : damping ratios wanted there [-]
+
+    Returns
+    -------
+    (a [1/s], b [s])
+
+    Source: shared reference notes theory.md §5.2 (derived there; re-derived in docs/theory.md §3.4).
+    """
+    if omega1 <= 0.0 or omega2 <= 0.0 or omega1 == omega2:
+        raise ValueError("Rayleigh damping needs two distinct positive frequencies")
+    den = omega2 * omega2 - omega1 * omega1
+    a = 2.0 * omega1 * omega2 * (zeta1 * omega2 - zeta2 * omega1) / den
+    b = 2.0 * (zeta2 * omega2 - zeta1 * omega1) / den
+    return a, b
+
+
+def rayleigh_ratio(omega: float, a: float, b: float) -> float:
+    """Damping ratio of Rayleigh damping at circular frequency omega: zeta = a/(2 omega) + b omega/2 [-]."""
+    return a / (2.0 * omega) + 0.5 * b * omega
+
+
+def modal_damping_matrix(
+    M: np.ndarray, K: np.ndarray, zeta: Callable[[float], float], n_rigid: int = 1
+) -> np.ndarray:
+    """Viscous matrix that gives every elastic mode of (M, K) the damping ratio zeta(omega_i).
+
+    C = M Phi_e diag(2 zeta_i omega_i) Phi_e^T M, with Phi_e the mass-normalised elastic mode shapes
+    (Phi^T M Phi = I). The ``n_rigid`` lowest modes are the rigid-body rotations (one for a shaft line,
+    which is connected and free) and get no damping, so that a steady rotation of the whole line is not
+    braked (C Phi_rigid = 0 by M-orthogonality).
+
+    Parameters
+    ----------
+    M, K : symmetric mass [kg*m^2] and stiffness [N*m/rad] matrices, M positive definite
+    zeta : damping ratio as a function of the circular frequency [rad/s] -> [-]
+    n_rigid : number of rigid-body modes (zero eigenvalues of K)
+
+    Returns
+    -------
+    C [N*m*s/rad], symmetric
+
+    Source: theory.md §5.2 of the shared reference notes (modal damping matrix); docs/theory.md §3.4.
+    """
+    from scipy.linalg import eigh
+
+    w2, phi = eigh(K, M)
+    C = np.zeros_like(M, dtype=float)
+    for i in range(n_rigid, len(w2)):
+        omega = math.sqrt(max(float(w2[i]), 0.0))
+        v = M @ phi[:, i]
+        C += 2.0 * zeta(omega) * omega * np.outer(v, v)
+    return 0.5 * (C + C.T)
