@@ -357,9 +357,8 @@ def test_V9_forced_second_order_joint_response():
 # failure is typed, never NaN
 
 
-def test_stalled_propeller_raises_stall_error_with_location():
-    from shaftcheck.errors import StallError
-    from shaftcheck.solver.run import OperatingPoint, SolverSettings, ice_batch, steady_state
+def _stall_setup():
+    from shaftcheck.solver.run import OperatingPoint, SolverSettings, steady_state
 
     speed = 200 * RPM
     line = joint_line(dynamic=False, control="speed", kp=2e4, ki=1e5, q0=2e4, speed=speed, c1=5e3, c2=5e3,
@@ -368,9 +367,34 @@ def test_stalled_propeller_raises_stall_error_with_location():
     op = OperatingPoint(speed, 2e4, 2e4, speed, np.array([speed, speed, speed]))
     st = SolverSettings(dt=2e-4, settle_revolutions=3, tail_revolutions=0.5, torque_scale=1e5)
     steady = steady_state(sa, op, st, np.array([0.0, math.pi / 2]))
-    # an ice torque far above the motor's 25 kN*m limit for 10 revolutions stalls the line
+    # an ice torque far above the motor's 25 kN*m limit for 10 revolutions
     phi = np.linspace(0.0, 20 * math.pi, 20001)
     ice = IceInput(phi[1] - phi[0], np.full(phi.size, 3e5), np.zeros(phi.size), np.zeros(phi.size))
-    with pytest.raises(StallError) as err:
-        ice_batch(sa, op, st, steady, ice)
-    assert "phase" in str(err.value) and "t =" in str(err.value)
+    return sa, op, st, steady, ice
+
+
+def test_stalled_propeller_is_flagged_with_the_envelope_up_to_standstill():
+    """FSICR 2017 605.6(4): a speed drop to standstill means the plant may be underpowered and 'the
+    maximum occurring torque during the speed drop process has to be taken': the run ends at standstill,
+    the phase is flagged and its envelope kept (not an error, not NaN)."""
+    from shaftcheck.solver.run import ice_batch
+
+    sa, op, st, steady, ice = _stall_setup()
+    batch = ice_batch(sa, op, st, steady, ice)
+    assert batch.stalled.all()
+    assert (batch.stall_time > 0).all()
+    assert np.all(batch.prop_speed_min <= 0.0) and np.all(batch.prop_speed_min > -0.5)
+    assert np.all(np.isfinite(batch.spring_max)) and batch.spring_max.max() > 2e4
+
+
+def test_newton_failure_is_a_typed_error_naming_phase_and_time():
+    from dataclasses import replace
+
+    from shaftcheck.errors import ConvergenceError
+    from shaftcheck.solver.run import ice_batch
+
+    sa, op, st, steady, ice = _stall_setup()
+    with pytest.raises(ConvergenceError) as err:
+        ice_batch(sa, op, replace(st, max_newton=1), steady, ice)
+    text = str(err.value)
+    assert "phase 0 deg" in text and "t =" in text and "step" in text
