@@ -232,3 +232,154 @@ def run_scan(
 
 def solver_settings(plan: ScanPlan, case_index: int, speed_index: int) -> SolverSettings:
     return SolverSettings(dt=plan.dt[case_index][speed_index], **plan.settings)
+
+
+# --------------------------------------------------------------------------------------------------
+# after the scan: worst-case histories, band amplitudes, convergence evidence
+
+BANDS_HZ = ((0.0, 150.0), (150.0, 500.0), (500.0, math.inf))
+MAX_HISTORY_POINTS = 2000
+
+
+def _history_at(line: ShaftLine, plan: ScanPlan, inputs: ScanInputs, unit: tuple[int, int, int], phase_deg: float,
+                plan_override: ScanPlan | None = None):
+    from shaftcheck.scan.unit import unit_history
+
+    p = plan_override or plan
+    c, _, b = unit
+    return unit_history(inputs.system, inputs.coord_ratios, p, unit, phase_deg, inputs.ice[(c, b)])
+
+
+def band_amplitudes(t: np.ndarray, torque: np.ndarray) -> list[float]:
+    """Peak amplitude [N*m] of the torque in each band of ``BANDS_HZ``: zero-phase 4th-order Butterworth
+    band filters (scipy.signal.sosfiltfilt) on the uniformly sampled history, mean removed
+    (theory.md §5.4; the reference paper reports 0–150, 150–500 and > 500 Hz)."""
+    from scipy.signal import butter, sosfiltfilt
+
+    dt = float(np.median(np.diff(t)))
+    fs = 1.0 / dt
+    x = torque - np.mean(torque)
+    out = []
+    for lo, hi in BANDS_HZ:
+        nyq = 0.5 * fs
+        if lo >= nyq:
+            out.append(0.0)
+            continue
+        if lo <= 0.0:
+            sos = butter(4, min(hi, 0.99 * nyq), btype="lowpass", fs=fs, output="sos")
+        elif hi >= nyq or not math.isfinite(hi):
+            sos = butter(4, lo, btype="highpass", fs=fs, output="sos")
+        else:
+            sos = butter(4, (lo, hi), btype="bandpass", fs=fs, output="sos")
+        y = sosfiltfilt(sos, x) if x.size > 30 else np.zeros_like(x)
+        out.append(float(np.max(np.abs(y))) if y.size else 0.0)
+    return out
+
+
+def _thin(n: int, keep: int) -> np.ndarray:
+    """Indices of at most MAX_HISTORY_POINTS samples, always including ``keep`` (the peak)."""
+    step = max(1, int(math.ceil(n / MAX_HISTORY_POINTS)))
+    idx = np.arange(0, n, step)
+    return np.unique(np.append(idx, [keep, n - 1]))
+
+
+def post_analyses(line: ShaftLine, plan: ScanPlan, scan: ScanResult, dt_check: bool = True,
+                  coupling_check: bool = True) -> dict[str, Any]:
+    """Recompute what the dossier shows beyond envelopes (DESIGN §5, §7).
+
+    * the worst-case time history of every spring (the grid point of its largest |torque|), with a
+      consistency check: the recomputed peak equals the scan's to round-off (same code, same state);
+    * band amplitudes (0–150, 150–500, > 500 Hz) of every spring's torque at its worst point for each
+      inclination;
+    * dt-halving: the worst points rerun at dt/2, relative change of the peak torque;
+    * coupling: the worst points rerun with the other coupling scheme (monolithic vs staggered) at the
+      same tolerance, and with the staggered scheme at tolerance 1e-6, relative change of the peak.
+    Returns a JSON-ready dict (SI, no NaN)."""
+    import copy
+
+    inputs = scan_inputs(line, plan)
+    names = scan.spring_names
+    dyn = scan.dynamic_joints
+    peak = scan.peak_abs()
+    worst_points: dict[tuple[int, int, int, int], list[int]] = {}
+    for s in range(len(names)):
+        w = scan.worst(s)
+        key = (w["case_index"], w["speed_index"], w["beta_index"], w["phase_index"])
+        worst_points.setdefault(key, []).append(s)
+    histories = []
+    consistency = 0.0
+    for (c, sp, b, p), springs in sorted(worst_points.items()):
+        h = _history_at(line, plan, inputs, (c, sp, b), plan.phases_deg[p])
+        for s in springs:
+            scan_peak = float(peak[c, sp, b, p, s])
+            hist_peak = float(np.max(np.abs(h.spring_torque[:, s])))
+            consistency = max(consistency, abs(hist_peak - scan_peak) / max(scan_peak, 1.0))
+        k_peak = int(np.argmax(np.abs(h.spring_torque[:, springs[0]])))
+        idx = _thin(h.t.size, k_peak)
+        sysa = inputs.system
+        pb = int(sysa.load_i[1])
+        mb = int(sysa.load_i[0])
+        histories.append({
+            "components": [names[s] for s in springs], "case": plan.cases[c].case,
+            "speed_rpm": plan.speeds[sp].rpm, "beta0_deg": math.degrees(plan.betas[b]),
+            "phase_deg": plan.phases_deg[p], "stalled": bool(h.stalled),
+            "t": h.t[idx].tolist(),
+            "spring_torque": {names[s]: h.spring_torque[idx, s].tolist() for s in range(len(names))},
+            "prop_speed_rpm": (h.body_speed[idx, pb] / RPM).tolist(),
+            "motor_speed_rpm": (h.body_speed[idx, mb] / RPM).tolist(),
+            "beta_deg": {scan.joint_names[j]: np.degrees(h.q[idx, line.beta_coordinate(j)]).tolist() for j in dyn},
+            "motor_torque": h.motor_torque[idx].tolist(), "ice_torque": h.ice_torque[idx].tolist(),
+            "bending_moment": h.bending_moment[idx].tolist(),
+        })
+    # band amplitudes at the worst point of each spring for each inclination
+    bands = {name: [] for name in names}
+    for s, name in enumerate(names):
+        for b in range(len(plan.betas)):
+            vals = np.where(scan.ok[:, :, b, None], peak[:, :, b, :, s], -np.inf)
+            c, sp, p = (int(i) for i in np.unravel_index(int(np.argmax(vals)), vals.shape))
+            if not np.isfinite(vals[c, sp, p]):
+                continue
+            h = _history_at(line, plan, inputs, (c, sp, b), plan.phases_deg[p])
+            amps = band_amplitudes(h.t, h.spring_torque[:, s])
+            bands[name].append({"beta0_deg": math.degrees(plan.betas[b]), "case": plan.cases[c].case,
+                                "speed_rpm": plan.speeds[sp].rpm, "phase_deg": plan.phases_deg[p],
+                                "amplitudes": amps})
+    checks: dict[str, Any] = {"dt_halving": [], "coupling": []}
+    for (c, sp, b, p), springs in sorted(worst_points.items()):
+        base = float(max(peak[c, sp, b, p, s] for s in springs))
+        label = {"case": plan.cases[c].case, "speed_rpm": plan.speeds[sp].rpm,
+                 "beta0_deg": math.degrees(plan.betas[b]), "phase_deg": plan.phases_deg[p],
+                 "components": [names[s] for s in springs], "peak": base}
+        if dt_check:
+            p2 = copy.deepcopy(plan)
+            p2.dt[c][sp] = plan.dt[c][sp] / 2
+            h = _history_at(line, plan, inputs, (c, sp, b), plan.phases_deg[p], plan_override=p2)
+            val = float(max(np.max(np.abs(h.spring_torque[:, s])) for s in springs))
+            checks["dt_halving"].append({**label, "dt": plan.dt[c][sp], "peak_half_dt": val,
+                                         "relative_change": abs(val - base) / max(base, 1.0)})
+        if coupling_check and dyn:
+            for scheme, tol in (("monolithic" if plan.settings["coupling"] == "staggered" else "staggered",
+                                 plan.settings["coupling_tol"]), ("staggered", 1e-6)):
+                p2 = copy.deepcopy(plan)
+                p2.settings["coupling"] = scheme
+                p2.settings["coupling_tol"] = tol
+                h = _history_at(line, plan, inputs, (c, sp, b), plan.phases_deg[p], plan_override=p2)
+                val = float(max(np.max(np.abs(h.spring_torque[:, s])) for s in springs))
+                checks["coupling"].append({**label, "scheme": scheme, "tolerance": tol, "peak_other": val,
+                                           "relative_change": abs(val - base) / max(base, 1.0)})
+    ok = scan.ok
+    return {
+        "histories": histories,
+        "bands_hz": [[lo, hi if math.isfinite(hi) else None] for lo, hi in BANDS_HZ],
+        "band_amplitudes": bands,
+        "convergence": {
+            **checks,
+            "history_vs_scan_max_relative": consistency,
+            "periodicity_max": float(scan.periodicity[ok].max(initial=0.0)),
+            "newton_per_step_mean": float(scan.newton_per_step[ok].mean()) if ok.any() else 0.0,
+            "coupling_iterations_max": int(scan.coupling_max[ok].max(initial=0)),
+            "dt_min": float(scan.dt[ok].min()) if ok.any() else 0.0,
+            "dt_max": float(scan.dt[ok].max(initial=0.0)),
+            "f_max_hz": plan.f_max,
+        },
+    }
