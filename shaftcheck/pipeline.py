@@ -383,3 +383,78 @@ def post_analyses(line: ShaftLine, plan: ScanPlan, scan: ScanResult, dt_check: b
             "f_max_hz": plan.f_max,
         },
     }
+
+
+def single_point_plan(plan: ScanPlan, line: ShaftLine, case: int, rpm: float, beta: float, phase_deg: float,
+                      spec: Spec) -> ScanPlan:
+    """A one-unit, one-phase plan at an arbitrary speed with the same rule data and settings."""
+    import copy
+
+    from shaftcheck.scan.plan import SpeedPoint
+
+    idx = [i for i, c in enumerate(plan.cases) if c.case == case]
+    if not idx:
+        raise ValueError(f"case {case} is not among the spec's cases {[c.case for c in plan.cases]}")
+    ci = idx[0]
+    same = [s for s in plan.speeds if abs(s.rpm - rpm) < 1e-9]
+    if same:
+        sp = same[0]
+    else:
+        base = plan.speeds[0]
+        gear = base.motor_speed / base.prop_speed
+        sp = speed_point(rpm, "range", f"{rpm:g} rpm", gear, line.propeller.torque_at_rated,
+                         line.propeller.rated_speed, None)
+    _ = SpeedPoint
+    p = copy.deepcopy(plan)
+    p.cases = [plan.cases[ci]]
+    p.speeds = [sp]
+    p.betas = [beta]
+    p.phases_deg = [phase_deg]
+    a = spec.analysis
+    if a.dt == "auto":
+        p.dt = [[automatic_dt(plan.f_max, plan.cases[ci].alpha, sp.prop_speed, a.steps_per_period,
+                              a.steps_per_pulse)]]
+    else:
+        p.dt = [[float(a.dt)]]
+    return p
+
+
+def simulate_point(spec: Spec, line: ShaftLine, case: int, rpm: float, phase_deg: float, beta_deg: float | None):
+    """One transient ice run with full histories and energy bookkeeping (``shaftcheck simulate``).
+
+    Uses exactly the scan's procedure (steady state, snapshot at the phase, ice sequence, tail), so
+    its peaks equal the scan envelope at the same grid point."""
+    from shaftcheck.scan.unit import unit_history
+    from shaftcheck.solver.result import TransientResult
+    from shaftcheck.solver.run import energy_terms
+
+    plan = make_plan(spec, line)
+    beta = math.radians(beta_deg) if beta_deg is not None else plan.betas[0]
+    p = single_point_plan(plan, line, case, rpm, beta, phase_deg, spec)
+    inputs = scan_inputs(line, p)
+    h = unit_history(inputs.system, inputs.coord_ratios, p, (0, 0, 0), phase_deg, inputs.ice[(0, 0)])
+    sysa = inputs.system.with_betas(np.full(inputs.system.joint_f.shape[0], beta))
+    n = h.t.size
+    kin, pot, pdiss, pin = (np.zeros(n) for _ in range(4))
+    pb, mb = int(sysa.load_i[1]), int(sysa.load_i[0])
+    bc = int(sysa.load_i[3])
+    for i in range(n):
+        kin[i], pot[i], pdiss[i] = energy_terms(sysa, h.q[i], h.v[i])
+        pin[i] = h.motor_torque[i] * h.body_speed[i, mb] - (h.hydro_torque[i] + h.ice_torque[i]) * h.body_speed[i, pb]
+        if bc >= 0:
+            pin[i] += h.bending_moment[i] * h.v[i, bc]
+    dt = np.diff(h.t)
+    cum = lambda p_: np.concatenate([[0.0], np.cumsum(0.5 * (p_[1:] + p_[:-1]) * dt)])  # noqa: E731
+    dyn = list(line.dynamic_joints)
+    beta_hist = np.degrees(np.column_stack([h.q[:, line.beta_coordinate(j)] for j in dyn])) if dyn else np.zeros((n, 0))
+    st = p.settings
+    return TransientResult(
+        point={"case": case, "speed_rpm": rpm, "phase_deg": phase_deg, "beta0_deg": math.degrees(beta),
+               "q_max": p.cases[0].q_max, "dt": p.dt[0][0]},
+        t=h.t, spring_names=[s.name for s in line.springs], spring_torque=h.spring_torque,
+        body_names=[b.name for b in line.bodies], body_speed_rpm=h.body_speed / RPM,
+        joint_names=[line.joints[j].name for j in dyn], beta_deg=beta_hist, motor_torque=h.motor_torque,
+        ice_torque=h.ice_torque, bending_moment=h.bending_moment, hydro_torque=h.hydro_torque, kinetic=kin,
+        potential=pot, dissipated=cum(pdiss), work_in=cum(pin), stalled=h.stalled,
+        settings={**st, "dt": p.dt[0][0]},
+    )

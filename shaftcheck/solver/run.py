@@ -446,3 +446,27 @@ def march(
     )
     return hist, {"newton": int(res[17]), "coupling": int(res[18]), "coupling_max": int(res[19]),
                   "steps": int(res[6])}
+
+
+def energy_terms(sysa: SystemArrays, q: np.ndarray, v: np.ndarray) -> tuple[float, float, float]:
+    """(kinetic energy [J], potential energy [J], dissipated power [W]) at one state.
+
+    Dissipation = sum c (omega_a - omega_b)^2 over springs + sum c_abs omega^2 + c_beta beta'^2
+    + v^T C_global v. The propeller law and the ice are external loads (work terms), not dissipation."""
+    from shaftcheck.solver.dynamics import kinetic_energy, potential_energy
+
+    T = float(kinetic_energy(q, v, sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f))
+    V = float(potential_energy(q, sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f, sysa.spring_i,
+                               sysa.spring_f))
+    w, _ = body_speeds(q, v, sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f)
+    P = 0.0
+    for (a, b), (_, c) in zip(sysa.spring_i, sysa.spring_f, strict=True):
+        P += c * (w[a] - w[b]) ** 2
+    P += float(np.sum(sysa.body_f[:, 1] * w**2))
+    for j in range(sysa.joint_i.shape[0]):
+        bc = int(sysa.joint_i[j, 2])
+        if bc >= 0:
+            P += sysa.joint_f[j, 7] * v[bc] ** 2
+    if sysa.global_damping.shape[0] == v.size:
+        P += float(v @ sysa.global_damping @ v)
+    return T, V, P

@@ -1,0 +1,72 @@
+"""``shaftcheck simulate``: one transient ice run with time histories."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from shaftcheck.atomic import write_bytes, write_text
+from shaftcheck.cli import app
+from shaftcheck.cli.common import Exit, console, fail, handle_errors, load_spec_or_exit, print_json
+
+
+@app.command()
+def simulate(
+    file: Path = typer.Argument(..., help="vessel.yaml"),
+    case: int = typer.Option(..., "--case", min=1, max=4, help="rule ice excitation case 1-4"),
+    speed: float = typer.Option(..., "--speed", help="propeller speed, rpm"),
+    phase: float = typer.Option(0.0, "--phase", help="ice start phase against the first joint, deg"),
+    beta: float | None = typer.Option(None, "--beta", help="initial inclination beta0, deg (default: design)"),
+    plot: Path | None = typer.Option(None, "--plot", help="write torque/speed/beta plot (.png, .svg, .pdf)"),
+    csv: Path | None = typer.Option(None, "--csv", help="write the time histories as CSV"),
+    save: Path | None = typer.Option(None, "--save", help="write the result as JSON (TransientResult)"),
+    as_json: bool = typer.Option(False, "--json", help="machine-readable summary on stdout"),
+) -> None:
+    """Simulate one analysis point: steady state, ice sequence from the given phase, decay tail."""
+    from shaftcheck.errors import ShaftcheckError
+    from shaftcheck.model import build_model
+    from shaftcheck.pipeline import simulate_point
+
+    spec = load_spec_or_exit(file, as_json)
+    if speed <= 0:
+        fail("--speed must be positive (rpm)", Exit.BAD_INPUT, as_json)
+    try:
+        line = build_model(spec)
+        result = simulate_point(spec, line, case, speed, phase % 360.0, beta)
+    except ShaftcheckError as exc:
+        handle_errors(exc, as_json)
+    except ValueError as exc:
+        fail(str(exc), Exit.BAD_INPUT, as_json)
+    peaks = result.peaks()
+    if plot is not None:
+        import io
+
+        fig = result.plot()
+        buf = io.BytesIO()
+        fmt = plot.suffix.lstrip(".").lower() or "png"
+        if fmt not in ("png", "svg", "pdf"):
+            fail(f"--plot must end in .png, .svg or .pdf (got {plot.name})", Exit.BAD_INPUT, as_json)
+        fig.savefig(buf, format=fmt, metadata={"Date": None} if fmt == "svg" else None)
+        write_bytes(plot, buf.getvalue())
+    if csv is not None:
+        write_text(csv, result.to_csv())
+    if save is not None:
+        result.save(save)
+    if as_json:
+        print_json({"ok": True, "point": result.point, "peaks": peaks, "settings": result.settings})
+        raise typer.Exit(0)
+    from rich.table import Table
+
+    table = Table(title=f"case {case}, {speed:g} rpm, phase {phase:g} deg, beta0 {result.point['beta0_deg']:g} deg")
+    for col in ("spring", "peak |T| kN·m", "t of peak s", "max kN·m", "min kN·m", "Q_A kN·m"):
+        table.add_column(col, justify="right" if col != "spring" else "left")
+    for name, d in peaks["springs"].items():
+        table.add_row(name, f"{d['peak_abs'] / 1e3:.2f}", f"{d['time_of_peak']:.4f}", f"{d['max'] / 1e3:.2f}",
+                      f"{d['min'] / 1e3:.2f}", f"{d['amplitude'] / 1e3:.2f}")
+    console.print(table)
+    for name, d in peaks["beta_deg"].items():
+        console.print(f"beta {name}: {d['min']:.4f} .. {d['max']:.4f} deg")
+    console.print(f"minimum propeller speed: {peaks['propeller_speed_min_rpm']:.1f} rpm"
+                  + ("  [bold yellow](the ice stalled the propeller)[/]" if result.stalled else ""))
+    console.print(f"energy balance error: {peaks['energy_balance_error']:.2e}; dt = {result.point['dt']:.3e} s")

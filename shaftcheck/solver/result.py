@@ -1,0 +1,142 @@
+"""Result object of one transient run (``shaftcheck simulate``): histories, energy bookkeeping, JSON, plots."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from shaftcheck.atomic import write_text
+
+SCHEMA = "shaftcheck.transient/1"
+RPM = 2 * math.pi / 60.0
+
+
+@dataclass
+class TransientResult:
+    """Time histories of one (case, speed, phase, beta0) ice run, time from the first impact [s].
+
+    ``spring_torque`` [N*m] per spring (columns ``spring_names``); ``body_speed_rpm`` per body;
+    ``beta_deg`` per dynamic joint; energy terms [J]: kinetic, potential, dissipated (cumulative),
+    work_in (cumulative work of the motor, the propeller law, the ice torque and the ice bending moment).
+    """
+
+    point: dict[str, Any]
+    t: np.ndarray
+    spring_names: list[str]
+    spring_torque: np.ndarray
+    body_names: list[str]
+    body_speed_rpm: np.ndarray
+    joint_names: list[str]
+    beta_deg: np.ndarray
+    motor_torque: np.ndarray
+    ice_torque: np.ndarray
+    bending_moment: np.ndarray
+    hydro_torque: np.ndarray
+    kinetic: np.ndarray
+    potential: np.ndarray
+    dissipated: np.ndarray
+    work_in: np.ndarray
+    stalled: bool = False
+    settings: dict[str, Any] = field(default_factory=dict)
+
+    ARRAYS = ("t", "spring_torque", "body_speed_rpm", "beta_deg", "motor_torque", "ice_torque", "bending_moment",
+              "hydro_torque", "kinetic", "potential", "dissipated", "work_in")
+
+    @property
+    def energy_balance_error(self) -> float:
+        """max |E(t) - E(0) - (W_in - W_diss)| / max(E) (trapezoidal quadrature; ~1e-6 or better)."""
+        E = self.kinetic + self.potential
+        err = (E - E[0]) - (self.work_in - self.dissipated)
+        return float(np.max(np.abs(err)) / max(float(np.max(np.abs(E))), 1.0))
+
+    def peaks(self) -> dict[str, Any]:
+        """Peak |torque| and extrema per spring, beta excursion, minimum propeller speed."""
+        out: dict[str, Any] = {"springs": {}}
+        for i, name in enumerate(self.spring_names):
+            col = self.spring_torque[:, i]
+            k = int(np.argmax(np.abs(col)))
+            out["springs"][name] = {"peak_abs": float(abs(col[k])), "time_of_peak": float(self.t[k]),
+                                    "max": float(col.max()), "min": float(col.min()),
+                                    "amplitude": float(0.5 * (col.max() - col.min()))}
+        out["beta_deg"] = {n: {"max": float(self.beta_deg[:, j].max()), "min": float(self.beta_deg[:, j].min())}
+                           for j, n in enumerate(self.joint_names)}
+        out["propeller_speed_min_rpm"] = float(self.body_speed_rpm[:, -1].min()) if self.body_speed_rpm.size else 0.0
+        out["stalled"] = self.stalled
+        out["energy_balance_error"] = self.energy_balance_error
+        return out
+
+    # ---- persistence ---------------------------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        d: dict[str, Any] = {"schema": SCHEMA, "point": self.point, "spring_names": self.spring_names,
+                             "body_names": self.body_names, "joint_names": self.joint_names,
+                             "stalled": self.stalled, "settings": self.settings}
+        for k in self.ARRAYS:
+            d[k] = np.asarray(getattr(self, k)).tolist()
+        return d
+
+    @staticmethod
+    def from_dict(d: dict[str, Any]) -> TransientResult:
+        if d.get("schema") != SCHEMA:
+            raise ValueError("not a shaftcheck transient result")
+        arrays = {k: np.asarray(d[k], dtype=float) for k in TransientResult.ARRAYS}
+        for k in ("spring_torque", "body_speed_rpm", "beta_deg"):
+            if arrays[k].ndim == 1:
+                arrays[k] = arrays[k].reshape(arrays["t"].size, -1)
+        return TransientResult(point=d["point"], spring_names=d["spring_names"], body_names=d["body_names"],
+                               joint_names=d["joint_names"], stalled=bool(d["stalled"]), settings=d["settings"],
+                               **arrays)
+
+    def save(self, path: str | Path) -> None:
+        write_text(path, json.dumps(self.to_dict(), allow_nan=False))
+
+    @staticmethod
+    def load(path: str | Path) -> TransientResult:
+        return TransientResult.from_dict(json.loads(Path(path).read_text(encoding="utf-8")))
+
+    def to_csv(self) -> str:
+        cols = ["t_s"] + [f"T[{n}]_Nm" for n in self.spring_names] + [f"n[{n}]_rpm" for n in self.body_names]
+        cols += [f"beta[{n}]_deg" for n in self.joint_names] + ["motor_torque_Nm", "ice_torque_Nm",
+                                                              "bending_moment_Nm"]
+        rows = [",".join(cols)]
+        for i in range(self.t.size):
+            vals = [self.t[i], *self.spring_torque[i], *self.body_speed_rpm[i], *self.beta_deg[i],
+                    self.motor_torque[i], self.ice_torque[i], self.bending_moment[i]]
+            rows.append(",".join(repr(float(x)) for x in vals))
+        return "\n".join(rows) + "\n"
+
+    # ---- plots ---------------------------------------------------------------------------------------
+    def plot(self):
+        """Torque of every spring, propeller and motor speed, and beta against time (one Figure)."""
+        from matplotlib.figure import Figure
+
+        n_ax = 3 if self.joint_names else 2
+        fig = Figure(figsize=(7.5, 2.4 * n_ax), dpi=110)
+        axes = fig.subplots(n_ax, 1, sharex=True)
+        for i, name in enumerate(self.spring_names):
+            axes[0].plot(self.t, self.spring_torque[:, i] / 1e3, lw=0.9, label=name)
+        axes[0].plot(self.t, self.ice_torque / 1e3, lw=0.8, color="0.5", ls=":", label="ice torque")
+        axes[0].set_ylabel("torque [kN·m]")
+        axes[0].legend(fontsize=7, ncol=3)
+        axes[1].plot(self.t, self.body_speed_rpm[:, -1], lw=0.9, label=self.body_names[-1])
+        axes[1].plot(self.t, self.body_speed_rpm[:, 0], lw=0.9, label=self.body_names[0])
+        axes[1].set_ylabel("speed [rpm]")
+        axes[1].legend(fontsize=7)
+        if self.joint_names:
+            for j, name in enumerate(self.joint_names):
+                axes[2].plot(self.t, self.beta_deg[:, j], lw=0.9, label=name)
+            axes[2].set_ylabel("β [deg]")
+            axes[2].legend(fontsize=7)
+        axes[-1].set_xlabel("time from the first ice impact [s]")
+        p = self.point
+        fig.suptitle(f"case {p.get('case')}, {p.get('speed_rpm', 0):.1f} rpm, φ0 = {p.get('phase_deg', 0):g}°, "
+                     f"β0 = {p.get('beta0_deg', 0):g}°" + (" — propeller stalled" if self.stalled else ""),
+                     fontsize=9)
+        for ax in axes:
+            ax.grid(True, alpha=0.3)
+        fig.tight_layout()
+        return fig
