@@ -1,0 +1,139 @@
+"""The scan: single point = batch, executors bit-identical, cache hit/resume/corruption (issue 6)."""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import numpy as np
+import pytest
+
+from shaftcheck.model import build_model
+from shaftcheck.pipeline import make_plan, run_scan, simulate_point
+from shaftcheck.scan.result import ScanResult
+from shaftcheck.spec import load_spec
+
+
+@pytest.fixture(scope="module")
+def small(examples):
+    """The main example on a small grid: cases 1 and 4, three speeds, one inclination, six phases."""
+    spec = load_spec(examples / "polar_tug.yaml")
+    line = build_model(spec)
+    plan = make_plan(spec, line)
+    p = copy.deepcopy(plan)
+    keep_c = [0, 3]
+    keep_s = [0, len(plan.speeds) // 2, len(plan.speeds) - 1]
+    p.cases = [plan.cases[i] for i in keep_c]
+    p.speeds = [plan.speeds[i] for i in keep_s]
+    p.dt = [[plan.dt[c][s] for s in keep_s] for c in keep_c]
+    p.betas = [plan.betas[1]]
+    p.phases_deg = [0.0, 60.0, 120.0, 180.0, 240.0, 300.0]
+    p.settings["settle_revolutions"] = 6.0
+    return spec, line, p
+
+
+def _same(a: ScanResult, b: ScanResult) -> None:
+    for name in ScanResult.ARRAY_FIELDS:
+        if name == "seconds":
+            continue
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+
+
+def test_scan_grid_is_complete_and_finite(small):
+    _, line, plan = small
+    res = run_scan(line, plan, executor="serial")
+    assert res.ok.all() and not res.failures
+    assert res.spring_max.shape == (2, 3, 1, 6, len(line.springs))
+    assert np.isfinite(res.spring_max).all() and np.isfinite(res.spring_min).all()
+    # the peak torque exceeds the steady mean torque: the ice loads the line
+    assert (res.spring_max.max(axis=3) > res.vib_max).all()
+
+
+def test_single_point_equals_batch(small):
+    """The simulate path (one phase) reproduces the batch envelope to <= 1e-9 relative (bit for bit)."""
+    spec, line, plan = small
+    res = run_scan(line, plan, executor="serial")
+    c, s, p = 1, 1, 2
+    full_plan = make_plan(spec, line)
+    # simulate_point builds its own plan from the spec; use the small plan's settle length in both
+    import shaftcheck.pipeline as pl
+
+    original = pl.make_plan
+
+    def patched(spec_, line_, quick=False):
+        q = original(spec_, line_, quick)
+        q.settings["settle_revolutions"] = plan.settings["settle_revolutions"]
+        return q
+
+    pl.make_plan = patched
+    try:
+        tr = simulate_point(spec, line, plan.cases[c].case, plan.speeds[s].rpm, plan.phases_deg[p],
+                            math.degrees(plan.betas[0]))
+    finally:
+        pl.make_plan = original
+    assert full_plan.f_max == plan.f_max
+    for k in range(len(line.springs)):
+        batch_peak = res.peak_abs()[c, s, 0, p, k]
+        single_peak = float(np.max(np.abs(tr.spring_torque[:, k])))
+        assert abs(single_peak - batch_peak) <= 1e-9 * batch_peak
+
+
+def test_executors_give_bit_identical_results(small):
+    _, line, plan = small
+    serial = run_scan(line, plan, executor="serial")
+    procs = run_scan(line, plan, executor="processes", workers=2)
+    _same(serial, procs)
+
+
+def test_dask_local_cluster_gives_bit_identical_results(small):
+    pytest.importorskip("dask.distributed")
+    _, line, plan = small
+    p = copy.deepcopy(plan)
+    p.speeds = p.speeds[:2]
+    p.dt = [row[:2] for row in p.dt]
+    serial = run_scan(line, p, executor="serial")
+    dask = run_scan(line, p, executor="dask", workers=2)
+    _same(serial, dask)
+    assert dask.meta["run"]["executor"] == "dask"
+
+
+def test_cache_rerun_resume_and_corruption(small, tmp_path):
+    _, line, plan = small
+    cache = tmp_path / "cache"
+    reference = run_scan(line, plan, executor="serial")
+    n = plan.n_units
+
+    # interrupted scan: stop after 2 units (as Ctrl-C would); their results are already in the cache
+    class Stop(Exception):
+        pass
+
+    def interrupt(done, total, unit):
+        if unit is not None and done >= 2:
+            raise Stop
+
+    with pytest.raises(Stop):
+        run_scan(line, plan, executor="serial", cache_dir=cache, progress=interrupt)
+    resumed = run_scan(line, plan, executor="serial", cache_dir=cache)
+    assert resumed.meta["run"]["computed"] == n - 2 and resumed.meta["run"]["cached"] == 2
+    _same(reference, resumed)
+    again = run_scan(line, plan, executor="serial", cache_dir=cache)
+    assert again.meta["run"]["computed"] == 0
+    _same(reference, again)
+    # corrupt one entry: detected, recomputed, result unchanged
+    entry = sorted(cache.rglob("*.npz"))[0]
+    blob = bytearray(entry.read_bytes())
+    blob[len(blob) // 2] ^= 0xFF
+    entry.write_bytes(bytes(blob))
+    healed = run_scan(line, plan, executor="serial", cache_dir=cache)
+    assert healed.meta["run"]["corrupt_cache_entries"] == 1 and healed.meta["run"]["computed"] == 1
+    _same(reference, healed)
+
+
+def test_scan_result_json_round_trip(small, tmp_path):
+    _, line, plan = small
+    res = run_scan(line, plan, executor="serial")
+    res.save(tmp_path / "scan.json")
+    back = ScanResult.load(tmp_path / "scan.json")
+    _same(res, back)
+    fig = back.plot_speed_sweep(0, allowable=5e4, allowable_label="0.8 T_Kmax")
+    assert fig.axes and fig.axes[0].get_xlabel() == "propeller speed [rpm]"
