@@ -201,37 +201,44 @@ def newmark_step(
         if not ok:
             status = 1
     else:
+        # block Gauss-Seidel Newton: each sweep takes one Newton iteration on the torsional block with
+        # the inclinations held, then one on the inclination block with the torsion held; the sweeps
+        # stop when both increments are converged and the inclinations moved by at most
+        # coupling_tol * |beta| in the sweep (the decoupling criterion). The converged state solves the
+        # same residual as the monolithic Newton.
         converged = False
         for k in range(max_coupling):
             citers = k + 1
             b_prev[:] = q
-            it, ok, _ = _newton(
+            it, ok_t, _ = _newton(
                 q, q_n, v_n, a_n, dt, free_t, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
-                tol_q, tol_r, max_iter, ice_w, t_new, ws,
+                tol_q, tol_r, 1, ice_w, t_new, ws,
             )
             iters += it
-            if not ok:
-                status = 1
-                break
-            it, ok, _ = _newton(
+            it, ok_b, _ = _newton(
                 q, q_n, v_n, a_n, dt, free_b, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
-                tol_q, tol_r, max_iter, ice_w, t_new, ws,
+                tol_q, tol_r, 1, ice_w, t_new, ws,
             )
             iters += it
-            if not ok:
-                status = 1
-                break
             change = 0.0
             scale = 0.0
+            finite = True
             for i in range(n):
+                if not np.isfinite(q[i]):
+                    finite = False
                 if free_b[i]:
                     d = abs(q[i] - b_prev[i])
                     if d > change:
                         change = d
                     if abs(q[i]) > scale:
                         scale = abs(q[i])
-            if change <= coupling_tol * scale + 1e-15:
+            if not finite:
+                status = 1
+                break
+            if ok_t and ok_b and change <= coupling_tol * scale + 1e-15:
                 converged = True
+                break
+            if iters > 2 * max_iter * max_coupling:
                 break
         if status == 0 and not converged:
             status = 2

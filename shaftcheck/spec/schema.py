@@ -723,7 +723,9 @@ class Analysis(StrictModel):
         description="torsion/inclination coupling tolerance |dbeta| <= tol |beta|",
     )
     coupling: Literal["staggered", "monolithic"] = Field(
-        default="staggered", description="staggered (decoupling) or monolithic Newton"
+        default="monolithic",
+        description="monolithic Newton on all coordinates (default: same solution as the staggered "
+        "decoupling algorithm at about a third of the cost per step) or staggered (decoupling)",
     )
     settle_revolutions: Number = Field(
         default=20.0, ge=1, le=10000, description="revolutions to steady state"
