@@ -69,7 +69,9 @@ def highest_frequency(spec: Spec, line: ShaftLine, betas: list[float]) -> float:
     return f
 
 
-def speed_grid(spec: Spec, line: ShaftLine, quick: bool = False) -> tuple[list[tuple[float, str, str]], list[str]]:
+def speed_grid(
+    spec: Spec, line: ShaftLine, quick: bool = False
+) -> tuple[list[tuple[float, str, str]], list[str]]:
     """(rpm, kind, label) of every propeller speed of the scan, and notes on how they were chosen."""
     from shaftcheck.model.assemble import operating_speed_range, reference_to_propeller_speed
     from shaftcheck.model.campbell import campbell
@@ -103,8 +105,10 @@ def speed_grid(spec: Spec, line: ShaftLine, quick: bool = False) -> tuple[list[t
             above_mcr = True
     if above_mcr and stop < 1.05 * mcr:
         pts.append((1.05 * mcr / RPM, "105%", "105 % MCR"))
-        notes.append("a blade-order resonance lies just above MCR: speeds up to 105 % of MCR are included "
-                     "(FSICR 2017 605.6(4))")
+        notes.append(
+            "a blade-order resonance lies just above MCR: speeds up to 105 % of MCR are included "
+            "(FSICR 2017 605.6(4))"
+        )
     merged = merge_speeds(pts, tol_rpm=0.25 * step / RPM if not quick else 0.5 * step / RPM)
     return merged, notes
 
@@ -129,11 +133,19 @@ def make_plan(spec: Spec, line: ShaftLine, quick: bool = False) -> ScanPlan:
     cases = []
     for case in _cases(spec):
         mp = exc.milling_for_spec(spec, case, rs)
-        cases.append(CasePlan(
-            case=case, q_max=q_max, cq=mp.cq, alpha=mp.alpha_i, n_q=mp.n_q, trains=mp.trains,
-            train_shift=mp.train_shift, blades=mp.blades,
-            milling={k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(mp).items()},
-        ))
+        cases.append(
+            CasePlan(
+                case=case,
+                q_max=q_max,
+                cq=mp.cq,
+                alpha=mp.alpha_i,
+                n_q=mp.n_q,
+                trains=mp.trains,
+                train_shift=mp.train_shift,
+                blades=mp.blades,
+                milling={k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(mp).items()},
+            )
+        )
     betas = _betas(spec, line)
     speeds_raw, notes = speed_grid(spec, line, quick)
     gear = 1.0 / line.speed_ratio(line.propeller.body)  # motor speed / propeller speed
@@ -144,36 +156,61 @@ def make_plan(spec: Spec, line: ShaftLine, quick: bool = False) -> ScanPlan:
     if wb is not None:
         from shaftcheck.solver.dynamics import torque_limit
 
-        t_lim, _ = torque_limit(wb * gear, np.array(line.prime_mover.torque_curve, dtype=float).reshape(-1, 2))
+        t_lim, _ = torque_limit(
+            wb * gear, np.array(line.prime_mover.torque_curve, dtype=float).reshape(-1, 2)
+        )
         bollard = (wb, t_lim * gear)  # all available torque absorbed by the propeller at the bollard speed
-    speeds = [speed_point(r, k, lab, gear, q_rated, w_rated, bollard if k == "bollard" else None)
-              for r, k, lab in speeds_raw]
+    speeds = [
+        speed_point(r, k, lab, gear, q_rated, w_rated, bollard if k == "bollard" else None)
+        for r, k, lab in speeds_raw
+    ]
     a = spec.analysis
     if a.dt == "auto":
         f_max = highest_frequency(spec, line, betas)
-        dt = [[automatic_dt(f_max, cp.alpha, sp.prop_speed, a.steps_per_period, a.steps_per_pulse)
-               for sp in speeds] for cp in cases]
+        dt = [
+            [
+                automatic_dt(f_max, cp.alpha, sp.prop_speed, a.steps_per_period, a.steps_per_pulse)
+                for sp in speeds
+            ]
+            for cp in cases
+        ]
     else:
         f_max = 0.0
         dt = [[float(a.dt) for _ in speeds] for _ in cases]
     torque_scale = max(q_max, q_rated, 1.0)
     settings = {
-        "coupling": a.coupling, "coupling_tol": a.coupling_tol if not quick else max(a.coupling_tol, 1e-6),
-        "tol_q": 1e-9, "tol_r": 1e-7, "torque_scale": torque_scale, "max_newton": 25, "max_coupling": 50,
-        "settle_revolutions": a.settle_revolutions, "tail_revolutions": a.tail_revolutions,
+        "coupling": a.coupling,
+        "coupling_tol": a.coupling_tol if not quick else max(a.coupling_tol, 1e-6),
+        "tol_q": 1e-9,
+        "tol_r": 1e-7,
+        "torque_scale": torque_scale,
+        "max_newton": 25,
+        "max_coupling": 50,
+        "settle_revolutions": a.settle_revolutions,
+        "tail_revolutions": a.tail_revolutions,
         "min_prop_speed": 0.0,
     }
     if quick:
-        notes.append(f"quick scan: phases every {QUICK_PHASE_STEP_DEG:g} deg, speed step x{QUICK_SPEED_FACTOR}, "
-                     "coupling tolerance 1e-6; not for submission")
+        notes.append(
+            f"quick scan: phases every {QUICK_PHASE_STEP_DEG:g} deg, speed step x{QUICK_SPEED_FACTOR}, "
+            "coupling tolerance 1e-6; not for submission"
+        )
     bend = exc.bending_for_spec(spec, rs).to_dict()
     if quick:
         phase_list = phases(QUICK_PHASE_STEP_DEG)
     else:
         phase_list = phases(math.degrees(a.phase_step))
     return ScanPlan(
-        cases=cases, speeds=speeds, phases_deg=phase_list, betas=betas, dt=dt, settings=settings, bending=bend,
-        quick=quick, notes=notes, f_max=f_max,
+        cases=cases,
+        speeds=speeds,
+        phases_deg=phase_list,
+        betas=betas,
+        dt=dt,
+        settings=settings,
+        bending=bend,
+        quick=quick,
+        notes=notes,
+        f_max=f_max,
     )
 
 
@@ -222,12 +259,20 @@ def run_scan(
 ) -> ScanResult:
     """Run the whole grid and assemble the ScanResult (bit-identical whatever the executor)."""
     inputs = scan_inputs(line, plan)
-    units, stats = run_units(inputs, model_digest(line), executor=executor, workers=workers, cache_dir=cache_dir,
-                             dask_address=dask_address, progress=progress)
+    units, stats = run_units(
+        inputs,
+        model_digest(line),
+        executor=executor,
+        workers=workers,
+        cache_dir=cache_dir,
+        dask_address=dask_address,
+        progress=progress,
+    )
     info = {"solver_version": SOLVER_VERSION, "shaftcheck_version": __version__, "run": stats, **(meta or {})}
     dyn = list(line.dynamic_joints)
-    return ScanResult.assemble(plan, units, [s.name for s in line.springs], [j.name for j in line.joints], dyn,
-                               meta=info)
+    return ScanResult.assemble(
+        plan, units, [s.name for s in line.springs], [j.name for j in line.joints], dyn, meta=info
+    )
 
 
 def solver_settings(plan: ScanPlan, case_index: int, speed_index: int) -> SolverSettings:
@@ -241,8 +286,14 @@ BANDS_HZ = ((0.0, 150.0), (150.0, 500.0), (500.0, math.inf))
 MAX_HISTORY_POINTS = 2000
 
 
-def _history_at(line: ShaftLine, plan: ScanPlan, inputs: ScanInputs, unit: tuple[int, int, int], phase_deg: float,
-                plan_override: ScanPlan | None = None):
+def _history_at(
+    line: ShaftLine,
+    plan: ScanPlan,
+    inputs: ScanInputs,
+    unit: tuple[int, int, int],
+    phase_deg: float,
+    plan_override: ScanPlan | None = None,
+):
     from shaftcheck.scan.unit import unit_history
 
     p = plan_override or plan
@@ -278,13 +329,14 @@ def band_amplitudes(t: np.ndarray, torque: np.ndarray) -> list[float]:
 
 def _thin(n: int, keep: int) -> np.ndarray:
     """Indices of at most MAX_HISTORY_POINTS samples, always including ``keep`` (the peak)."""
-    step = max(1, int(math.ceil(n / MAX_HISTORY_POINTS)))
+    step = max(1, math.ceil(n / MAX_HISTORY_POINTS))
     idx = np.arange(0, n, step)
     return np.unique(np.append(idx, [keep, n - 1]))
 
 
-def post_analyses(line: ShaftLine, plan: ScanPlan, scan: ScanResult, dt_check: bool = True,
-                  coupling_check: bool = True) -> dict[str, Any]:
+def post_analyses(
+    line: ShaftLine, plan: ScanPlan, scan: ScanResult, dt_check: bool = True, coupling_check: bool = True
+) -> dict[str, Any]:
     """Recompute what the dossier shows beyond envelopes (DESIGN §5, §7).
 
     * the worst-case time history of every spring (the grid point of its largest |torque|), with a
@@ -319,18 +371,26 @@ def post_analyses(line: ShaftLine, plan: ScanPlan, scan: ScanResult, dt_check: b
         sysa = inputs.system
         pb = int(sysa.load_i[1])
         mb = int(sysa.load_i[0])
-        histories.append({
-            "components": [names[s] for s in springs], "case": plan.cases[c].case,
-            "speed_rpm": plan.speeds[sp].rpm, "beta0_deg": math.degrees(plan.betas[b]),
-            "phase_deg": plan.phases_deg[p], "stalled": bool(h.stalled),
-            "t": h.t[idx].tolist(),
-            "spring_torque": {names[s]: h.spring_torque[idx, s].tolist() for s in range(len(names))},
-            "prop_speed_rpm": (h.body_speed[idx, pb] / RPM).tolist(),
-            "motor_speed_rpm": (h.body_speed[idx, mb] / RPM).tolist(),
-            "beta_deg": {scan.joint_names[j]: np.degrees(h.q[idx, line.beta_coordinate(j)]).tolist() for j in dyn},
-            "motor_torque": h.motor_torque[idx].tolist(), "ice_torque": h.ice_torque[idx].tolist(),
-            "bending_moment": h.bending_moment[idx].tolist(),
-        })
+        histories.append(
+            {
+                "components": [names[s] for s in springs],
+                "case": plan.cases[c].case,
+                "speed_rpm": plan.speeds[sp].rpm,
+                "beta0_deg": math.degrees(plan.betas[b]),
+                "phase_deg": plan.phases_deg[p],
+                "stalled": bool(h.stalled),
+                "t": h.t[idx].tolist(),
+                "spring_torque": {names[s]: h.spring_torque[idx, s].tolist() for s in range(len(names))},
+                "prop_speed_rpm": (h.body_speed[idx, pb] / RPM).tolist(),
+                "motor_speed_rpm": (h.body_speed[idx, mb] / RPM).tolist(),
+                "beta_deg": {
+                    scan.joint_names[j]: np.degrees(h.q[idx, line.beta_coordinate(j)]).tolist() for j in dyn
+                },
+                "motor_torque": h.motor_torque[idx].tolist(),
+                "ice_torque": h.ice_torque[idx].tolist(),
+                "bending_moment": h.bending_moment[idx].tolist(),
+            }
+        )
     # band amplitudes at the worst point of each spring for each inclination
     bands = {name: [] for name in names}
     for s, name in enumerate(names):
@@ -341,32 +401,61 @@ def post_analyses(line: ShaftLine, plan: ScanPlan, scan: ScanResult, dt_check: b
                 continue
             h = _history_at(line, plan, inputs, (c, sp, b), plan.phases_deg[p])
             amps = band_amplitudes(h.t, h.spring_torque[:, s])
-            bands[name].append({"beta0_deg": math.degrees(plan.betas[b]), "case": plan.cases[c].case,
-                                "speed_rpm": plan.speeds[sp].rpm, "phase_deg": plan.phases_deg[p],
-                                "amplitudes": amps})
+            bands[name].append(
+                {
+                    "beta0_deg": math.degrees(plan.betas[b]),
+                    "case": plan.cases[c].case,
+                    "speed_rpm": plan.speeds[sp].rpm,
+                    "phase_deg": plan.phases_deg[p],
+                    "amplitudes": amps,
+                }
+            )
     checks: dict[str, Any] = {"dt_halving": [], "coupling": []}
     for (c, sp, b, p), springs in sorted(worst_points.items()):
         base = float(max(peak[c, sp, b, p, s] for s in springs))
-        label = {"case": plan.cases[c].case, "speed_rpm": plan.speeds[sp].rpm,
-                 "beta0_deg": math.degrees(plan.betas[b]), "phase_deg": plan.phases_deg[p],
-                 "components": [names[s] for s in springs], "peak": base}
+        label = {
+            "case": plan.cases[c].case,
+            "speed_rpm": plan.speeds[sp].rpm,
+            "beta0_deg": math.degrees(plan.betas[b]),
+            "phase_deg": plan.phases_deg[p],
+            "components": [names[s] for s in springs],
+            "peak": base,
+        }
         if dt_check:
             p2 = copy.deepcopy(plan)
             p2.dt[c][sp] = plan.dt[c][sp] / 2
             h = _history_at(line, plan, inputs, (c, sp, b), plan.phases_deg[p], plan_override=p2)
             val = float(max(np.max(np.abs(h.spring_torque[:, s])) for s in springs))
-            checks["dt_halving"].append({**label, "dt": plan.dt[c][sp], "peak_half_dt": val,
-                                         "relative_change": abs(val - base) / max(base, 1.0)})
+            checks["dt_halving"].append(
+                {
+                    **label,
+                    "dt": plan.dt[c][sp],
+                    "peak_half_dt": val,
+                    "relative_change": abs(val - base) / max(base, 1.0),
+                }
+            )
         if coupling_check and dyn:
-            for scheme, tol in (("monolithic" if plan.settings["coupling"] == "staggered" else "staggered",
-                                 plan.settings["coupling_tol"]), ("staggered", 1e-6)):
+            for scheme, tol in (
+                (
+                    "monolithic" if plan.settings["coupling"] == "staggered" else "staggered",
+                    plan.settings["coupling_tol"],
+                ),
+                ("staggered", 1e-6),
+            ):
                 p2 = copy.deepcopy(plan)
                 p2.settings["coupling"] = scheme
                 p2.settings["coupling_tol"] = tol
                 h = _history_at(line, plan, inputs, (c, sp, b), plan.phases_deg[p], plan_override=p2)
                 val = float(max(np.max(np.abs(h.spring_torque[:, s])) for s in springs))
-                checks["coupling"].append({**label, "scheme": scheme, "tolerance": tol, "peak_other": val,
-                                           "relative_change": abs(val - base) / max(base, 1.0)})
+                checks["coupling"].append(
+                    {
+                        **label,
+                        "scheme": scheme,
+                        "tolerance": tol,
+                        "peak_other": val,
+                        "relative_change": abs(val - base) / max(base, 1.0),
+                    }
+                )
     ok = scan.ok
     return {
         "histories": histories,
@@ -385,8 +474,9 @@ def post_analyses(line: ShaftLine, plan: ScanPlan, scan: ScanResult, dt_check: b
     }
 
 
-def single_point_plan(plan: ScanPlan, line: ShaftLine, case: int, rpm: float, beta: float, phase_deg: float,
-                      spec: Spec) -> ScanPlan:
+def single_point_plan(
+    plan: ScanPlan, line: ShaftLine, case: int, rpm: float, beta: float, phase_deg: float, spec: Spec
+) -> ScanPlan:
     """A one-unit, one-phase plan at an arbitrary speed with the same rule data and settings."""
     import copy
 
@@ -402,8 +492,15 @@ def single_point_plan(plan: ScanPlan, line: ShaftLine, case: int, rpm: float, be
     else:
         base = plan.speeds[0]
         gear = base.motor_speed / base.prop_speed
-        sp = speed_point(rpm, "range", f"{rpm:g} rpm", gear, line.propeller.torque_at_rated,
-                         line.propeller.rated_speed, None)
+        sp = speed_point(
+            rpm,
+            "range",
+            f"{rpm:g} rpm",
+            gear,
+            line.propeller.torque_at_rated,
+            line.propeller.rated_speed,
+            None,
+        )
     _ = SpeedPoint
     p = copy.deepcopy(plan)
     p.cases = [plan.cases[ci]]
@@ -412,14 +509,21 @@ def single_point_plan(plan: ScanPlan, line: ShaftLine, case: int, rpm: float, be
     p.phases_deg = [phase_deg]
     a = spec.analysis
     if a.dt == "auto":
-        p.dt = [[automatic_dt(plan.f_max, plan.cases[ci].alpha, sp.prop_speed, a.steps_per_period,
-                              a.steps_per_pulse)]]
+        p.dt = [
+            [
+                automatic_dt(
+                    plan.f_max, plan.cases[ci].alpha, sp.prop_speed, a.steps_per_period, a.steps_per_pulse
+                )
+            ]
+        ]
     else:
         p.dt = [[float(a.dt)]]
     return p
 
 
-def simulate_point(spec: Spec, line: ShaftLine, case: int, rpm: float, phase_deg: float, beta_deg: float | None):
+def simulate_point(
+    spec: Spec, line: ShaftLine, case: int, rpm: float, phase_deg: float, beta_deg: float | None
+):
     """One transient ice run with full histories and energy bookkeeping (``shaftcheck simulate``).
 
     Uses exactly the scan's procedure (steady state, snapshot at the phase, ice sequence, tail), so
@@ -440,21 +544,45 @@ def simulate_point(spec: Spec, line: ShaftLine, case: int, rpm: float, phase_deg
     bc = int(sysa.load_i[3])
     for i in range(n):
         kin[i], pot[i], pdiss[i] = energy_terms(sysa, h.q[i], h.v[i])
-        pin[i] = h.motor_torque[i] * h.body_speed[i, mb] - (h.hydro_torque[i] + h.ice_torque[i]) * h.body_speed[i, pb]
+        pin[i] = (
+            h.motor_torque[i] * h.body_speed[i, mb]
+            - (h.hydro_torque[i] + h.ice_torque[i]) * h.body_speed[i, pb]
+        )
         if bc >= 0:
             pin[i] += h.bending_moment[i] * h.v[i, bc]
     dt = np.diff(h.t)
     cum = lambda p_: np.concatenate([[0.0], np.cumsum(0.5 * (p_[1:] + p_[:-1]) * dt)])  # noqa: E731
     dyn = list(line.dynamic_joints)
-    beta_hist = np.degrees(np.column_stack([h.q[:, line.beta_coordinate(j)] for j in dyn])) if dyn else np.zeros((n, 0))
+    beta_hist = (
+        np.degrees(np.column_stack([h.q[:, line.beta_coordinate(j)] for j in dyn]))
+        if dyn
+        else np.zeros((n, 0))
+    )
     st = p.settings
     return TransientResult(
-        point={"case": case, "speed_rpm": rpm, "phase_deg": phase_deg, "beta0_deg": math.degrees(beta),
-               "q_max": p.cases[0].q_max, "dt": p.dt[0][0]},
-        t=h.t, spring_names=[s.name for s in line.springs], spring_torque=h.spring_torque,
-        body_names=[b.name for b in line.bodies], body_speed_rpm=h.body_speed / RPM,
-        joint_names=[line.joints[j].name for j in dyn], beta_deg=beta_hist, motor_torque=h.motor_torque,
-        ice_torque=h.ice_torque, bending_moment=h.bending_moment, hydro_torque=h.hydro_torque, kinetic=kin,
-        potential=pot, dissipated=cum(pdiss), work_in=cum(pin), stalled=h.stalled,
+        point={
+            "case": case,
+            "speed_rpm": rpm,
+            "phase_deg": phase_deg,
+            "beta0_deg": math.degrees(beta),
+            "q_max": p.cases[0].q_max,
+            "dt": p.dt[0][0],
+        },
+        t=h.t,
+        spring_names=[s.name for s in line.springs],
+        spring_torque=h.spring_torque,
+        body_names=[b.name for b in line.bodies],
+        body_speed_rpm=h.body_speed / RPM,
+        joint_names=[line.joints[j].name for j in dyn],
+        beta_deg=beta_hist,
+        motor_torque=h.motor_torque,
+        ice_torque=h.ice_torque,
+        bending_moment=h.bending_moment,
+        hydro_torque=h.hydro_torque,
+        kinetic=kin,
+        potential=pot,
+        dissipated=cum(pdiss),
+        work_in=cum(pin),
+        stalled=h.stalled,
         settings={**st, "dt": p.dt[0][0]},
     )

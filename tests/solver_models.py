@@ -33,13 +33,22 @@ def joint_line(
     )
     springs = (Spring("k1", "shaft", 0, 1, 5e6, c1), Spring("k2", "shaft", 2, 3, 3e6, c2))
     joints = (Joint("UJ", 1, 2, beta0, 0.0, spider, dynamic, 50e6, 5000.0, c_beta),)
-    pm = PrimeMoverModel("electric_motor", 0, 1e6, speed, ((0.0, max_torque), (1e3, max_torque)), control, kp, ki)
+    pm = PrimeMoverModel(
+        "electric_motor", 0, 1e6, speed, ((0.0, max_torque), (1e3, max_torque)), control, kp, ki
+    )
     pr = PropellerModel(3, 3.0, 0.9, 4, 3.0, "open", "fixed", 0.6, q0, speed, None, 1.5)
     return ShaftLine("theory-3.5", bodies, springs, joints, pm, pr)
 
 
-def chain_line(J: list[float], k: list[float], c: list[float] | None = None, c_abs: list[float] | None = None,
-               control: str = "torque", speed: float = 100 * RPM, q0: float = 0.0) -> ShaftLine:
+def chain_line(
+    J: list[float],
+    k: list[float],
+    c: list[float] | None = None,
+    c_abs: list[float] | None = None,
+    control: str = "torque",
+    speed: float = 100 * RPM,
+    q0: float = 0.0,
+) -> ShaftLine:
     """A plain lumped chain: prime mover on body 0, propeller on the last body."""
     c = c or [0.0] * len(k)
     c_abs = c_abs or [0.0] * len(J)

@@ -67,8 +67,14 @@ def test_single_point_equals_batch(small):
 
     pl.make_plan = patched
     try:
-        tr = simulate_point(spec, line, plan.cases[c].case, plan.speeds[s].rpm, plan.phases_deg[p],
-                            math.degrees(plan.betas[0]))
+        tr = simulate_point(
+            spec,
+            line,
+            plan.cases[c].case,
+            plan.speeds[s].rpm,
+            plan.phases_deg[p],
+            math.degrees(plan.betas[0]),
+        )
     finally:
         pl.make_plan = original
     assert full_plan.f_max == plan.f_max
@@ -104,14 +110,14 @@ def test_cache_rerun_resume_and_corruption(small, tmp_path):
     n = plan.n_units
 
     # interrupted scan: stop after 2 units (as Ctrl-C would); their results are already in the cache
-    class Stop(Exception):
+    class StopScanError(Exception):
         pass
 
     def interrupt(done, total, unit):
         if unit is not None and done >= 2:
-            raise Stop
+            raise StopScanError
 
-    with pytest.raises(Stop):
+    with pytest.raises(StopScanError):
         run_scan(line, plan, executor="serial", cache_dir=cache, progress=interrupt)
     resumed = run_scan(line, plan, executor="serial", cache_dir=cache)
     assert resumed.meta["run"]["computed"] == n - 2 and resumed.meta["run"]["cached"] == 2

@@ -13,7 +13,6 @@ from scipy.integrate import solve_ivp
 from solver_models import RPM, chain_line, joint_chain_line, joint_line
 
 from shaftcheck.model.compiled import system_arrays
-from shaftcheck.solver import newmark as nm
 from shaftcheck.solver.dynamics import assemble, kinetic_energy, mass_matrix, potential_energy
 from shaftcheck.solver.run import march
 from shaftcheck.solver.system import IceInput
@@ -61,7 +60,7 @@ def test_newton_tangent_matches_finite_differences():
     q, v = _state4()
     a = np.array([3.0, -20.0, 15.0, 1.0])
     n = q.size
-    M, rest, Kq, Cv, *_ = _rest(sa, q, v, a, tangent=True)
+    M, _, Kq, Cv, *_ = _rest(sa, q, v, a, tangent=True)
     eps = 1e-6
     Cv_fd = np.zeros((n, n))
     Kq_fd = np.zeros((n, n))
@@ -110,7 +109,8 @@ def _linear_newmark(Mm, Cm, Km, f_of_t, q0, v0, dt, nsteps):
 def test_V7_zero_inclination_reduces_to_linear_chain():
     line = joint_line(beta0=0.0, dynamic=False, c1=3e3, c2=2e3)
     sa = system_arrays(line)
-    # at beta = 0 the output yoke follows the input yoke rigidly: 3 coordinates, yokes lumped with the spider I3
+    # at beta = 0 the output yoke follows the input yoke rigidly: 3 coordinates,
+    # the yokes lumped with the spider's I3
     Mm = np.diag([2000.0, 50.0 + 50.0 + 4.0, 3000.0])
     Km = np.array([[5e6, -5e6, 0], [-5e6, 5e6 + 3e6, -3e6], [0, -3e6, 3e6]])
     Cm = np.array([[3e3, -3e3, 0], [-3e3, 5e3, -2e3], [0, -2e3, 2e3]])
@@ -184,8 +184,9 @@ def test_V11_newmark_period_elongation():
         assert np.abs(x).max() == pytest.approx(1e-3, rel=1e-9)  # no amplitude decay
 
 
-@pytest.mark.parametrize("td_over_T,Rd", [(0.1, 0.39627), (0.25, 0.94281), (0.5, 1.57080), (1.0, 1.73205),
-                                            (1.5, 1.50000)])
+@pytest.mark.parametrize(
+    "td_over_T,Rd", [(0.1, 0.39627), (0.25, 0.94281), (0.5, 1.57080), (1.0, 1.73205), (1.5, 1.50000)]
+)
 def test_V12_half_sine_shock_spectrum(td_over_T, Rd):
     """Undamped SDOF under F0 sin(pi t/td): max|u|/u_st (Chopra §4.8, re-derived in theory.md §4)."""
     J, k = 1.0, (2 * math.pi * 10.0) ** 2  # 10 Hz
@@ -200,7 +201,9 @@ def test_V12_half_sine_shock_spectrum(td_over_T, Rd):
     sa = system_arrays(line).with_loads(q0=0.0, w0=w_spin)
     phi = np.linspace(0.0, w_spin * td, 20001)
     table = F0 * np.sin(np.pi * phi / (w_spin * td))
-    ice = IceInput(dphi=phi[1] - phi[0], torque=table, bend_c=np.zeros_like(table), bend_s=np.zeros_like(table))
+    ice = IceInput(
+        dphi=phi[1] - phi[0], torque=table, bend_c=np.zeros_like(table), bend_s=np.zeros_like(table)
+    )
     dt = T / 2000
     nsteps = int((td + 2 * T) / dt)
     hist, _ = march(sa, np.zeros(2), np.array([w_spin, w_spin]), dt, nsteps, ice=ice, ice_start_angle=0.0)
@@ -221,7 +224,9 @@ def test_V13_two_dof_half_sine_modal_superposition():
     line = chain_line([J1, J2], [k], control="torque", speed=w_spin)
     sa = system_arrays(line).with_loads(q0=0.0, w0=w_spin)
     phi = np.linspace(0.0, w_spin * td, 40001)
-    ice = IceInput(phi[1] - phi[0], F0 * np.sin(np.pi * phi / phi[-1]), np.zeros(phi.size), np.zeros(phi.size))
+    ice = IceInput(
+        phi[1] - phi[0], F0 * np.sin(np.pi * phi / phi[-1]), np.zeros(phi.size), np.zeros(phi.size)
+    )
     dt = 2e-6
     nsteps = int(0.03 / dt)
     hist, _ = march(sa, np.zeros(2), np.array([w_spin, w_spin]), dt, nsteps, ice=ice)
@@ -284,8 +289,9 @@ def _radau_reference(sa, q0, v0, t_end):
         M, rest, *_ = _rest(sa, q, v)
         return np.concatenate([v, np.linalg.solve(M, -rest)])
 
-    sol = solve_ivp(rhs, (0.0, t_end), np.concatenate([q0, v0]), method="Radau", rtol=1e-10,
-                    atol=1e-12, dense_output=True)
+    sol = solve_ivp(
+        rhs, (0.0, t_end), np.concatenate([q0, v0]), method="Radau", rtol=1e-10, atol=1e-12, dense_output=True
+    )
     assert sol.success
     return sol
 
@@ -361,8 +367,9 @@ def _stall_setup():
     from shaftcheck.solver.run import OperatingPoint, SolverSettings, steady_state
 
     speed = 200 * RPM
-    line = joint_line(dynamic=False, control="speed", kp=2e4, ki=1e5, q0=2e4, speed=speed, c1=5e3, c2=5e3,
-                      max_torque=2.5e4)
+    line = joint_line(
+        dynamic=False, control="speed", kp=2e4, ki=1e5, q0=2e4, speed=speed, c1=5e3, c2=5e3, max_torque=2.5e4
+    )
     sa = system_arrays(line)
     op = OperatingPoint(speed, 2e4, 2e4, speed, np.array([speed, speed, speed]))
     st = SolverSettings(dt=2e-4, settle_revolutions=3, tail_revolutions=0.5, torque_scale=1e5)

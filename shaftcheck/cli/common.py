@@ -87,5 +87,5 @@ def load_spec_or_exit(path: Path, as_json: bool = False):  # -> Spec
 
     try:
         return load_spec(path)
-    except Exception as exc:  # noqa: BLE001 - mapped to exit codes
+    except Exception as exc:
         handle_errors(exc, as_json)

@@ -17,7 +17,9 @@ def simulate(
     case: int = typer.Option(..., "--case", min=1, max=4, help="rule ice excitation case 1-4"),
     speed: float = typer.Option(..., "--speed", help="propeller speed, rpm"),
     phase: float = typer.Option(0.0, "--phase", help="ice start phase against the first joint, deg"),
-    beta: float | None = typer.Option(None, "--beta", help="initial inclination beta0, deg (default: design)"),
+    beta: float | None = typer.Option(
+        None, "--beta", help="initial inclination beta0, deg (default: design)"
+    ),
     plot: Path | None = typer.Option(None, "--plot", help="write torque/speed/beta plot (.png, .svg, .pdf)"),
     csv: Path | None = typer.Option(None, "--csv", help="write the time histories as CSV"),
     save: Path | None = typer.Option(None, "--save", help="write the result as JSON (TransientResult)"),
@@ -58,15 +60,27 @@ def simulate(
         raise typer.Exit(0)
     from rich.table import Table
 
-    table = Table(title=f"case {case}, {speed:g} rpm, phase {phase:g} deg, beta0 {result.point['beta0_deg']:g} deg")
+    table = Table(
+        title=f"case {case}, {speed:g} rpm, phase {phase:g} deg, beta0 {result.point['beta0_deg']:g} deg"
+    )
     for col in ("spring", "peak |T| kN·m", "t of peak s", "max kN·m", "min kN·m", "Q_A kN·m"):
         table.add_column(col, justify="right" if col != "spring" else "left")
     for name, d in peaks["springs"].items():
-        table.add_row(name, f"{d['peak_abs'] / 1e3:.2f}", f"{d['time_of_peak']:.4f}", f"{d['max'] / 1e3:.2f}",
-                      f"{d['min'] / 1e3:.2f}", f"{d['amplitude'] / 1e3:.2f}")
+        table.add_row(
+            name,
+            f"{d['peak_abs'] / 1e3:.2f}",
+            f"{d['time_of_peak']:.4f}",
+            f"{d['max'] / 1e3:.2f}",
+            f"{d['min'] / 1e3:.2f}",
+            f"{d['amplitude'] / 1e3:.2f}",
+        )
     console.print(table)
     for name, d in peaks["beta_deg"].items():
         console.print(f"beta {name}: {d['min']:.4f} .. {d['max']:.4f} deg")
-    console.print(f"minimum propeller speed: {peaks['propeller_speed_min_rpm']:.1f} rpm"
-                  + ("  [bold yellow](the ice stalled the propeller)[/]" if result.stalled else ""))
-    console.print(f"energy balance error: {peaks['energy_balance_error']:.2e}; dt = {result.point['dt']:.3e} s")
+    console.print(
+        f"minimum propeller speed: {peaks['propeller_speed_min_rpm']:.1f} rpm"
+        + ("  [bold yellow](the ice stalled the propeller)[/]" if result.stalled else "")
+    )
+    console.print(
+        f"energy balance error: {peaks['energy_balance_error']:.2e}; dt = {result.point['dt']:.3e} s"
+    )

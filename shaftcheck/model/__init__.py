@@ -7,7 +7,7 @@ from shaftcheck.model.shaftline import Body, Joint, PrimeMoverModel, PropellerMo
 __all__ = ["Body", "Joint", "PrimeMoverModel", "PropellerModel", "ShaftLine", "Spring", "build_model"]
 
 
-def build_model(spec):  # noqa: ANN001, ANN201 - re-exported lazily to keep import light
+def build_model(spec):
     """Build the :class:`ShaftLine` of a validated :class:`~shaftcheck.spec.schema.Spec`."""
     from shaftcheck.model.assemble import build_model as _build
 

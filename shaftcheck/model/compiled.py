@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from shaftcheck.model.shaftline import ShaftLine
-from shaftcheck.solver import system as S
+from shaftcheck.solver import system as S  # noqa: N812 - short name for the array layout constants
 
 
 def coordinate_speed_ratios(line: ShaftLine) -> np.ndarray:
@@ -128,9 +128,11 @@ def system_arrays(line: ShaftLine) -> S.SystemArrays:
     load_i = np.zeros(5, dtype=np.int64)
     load_i[S.L_MOTOR_BODY] = pm.body
     load_i[S.L_PROP_BODY] = line.propeller.body
-    load_i[S.L_CONTROL] = {"speed": S.CONTROL_SPEED, "torque": S.CONTROL_TORQUE, "fixed_speed": S.CONTROL_FIXED_SPEED}[
-        pm.control
-    ]
+    load_i[S.L_CONTROL] = {
+        "speed": S.CONTROL_SPEED,
+        "torque": S.CONTROL_TORQUE,
+        "fixed_speed": S.CONTROL_FIXED_SPEED,
+    }[pm.control]
     load_i[S.L_BEND_COORD] = bending_coordinate(line)
     load_i[S.L_PHASE_BODY] = phase_reference_body(line)
     load_f = np.zeros(7)

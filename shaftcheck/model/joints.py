@@ -5,7 +5,8 @@ in the plane of the two shafts; ``beta`` is the joint (inclination) angle betwee
 0 <= beta < 90 deg. With s = sin(beta), c = cos(beta), s1 = sin(theta), c1 = cos(theta):
 
     D(theta, beta) = 1 - s^2 c1^2
-    theta_out = F(theta, beta) = theta + atan2((1 - c) s1 c1, c c1^2 + s1^2)     (tan theta_out = tan theta / c)
+    theta_out = F(theta, beta) = theta + atan2((1 - c) s1 c1, c c1^2 + s1^2)
+                                                           (so that tan theta_out = tan theta / c)
     R = d theta_out / d theta = c / D                                            (speed ratio)
     G = d theta_out / d beta  = s s1 c1 / D                                      (tilt sensitivity)
 
@@ -17,7 +18,8 @@ output yoke, normal to the cross):
     w2 = s s1 theta_dot / sqrt(D)
     w3 = c theta_dot / sqrt(D)
 
-Every function is written with numpy ufuncs only and calls no other function of this module, so it works on scalars and arrays from Python and
+Every function is written with numpy ufuncs only and calls no other function of this module, so it
+works on scalars and arrays from Python and
 is compiled unchanged by numba for the solver kernel.
 
 References: ../docs/theory.md §1 (derivations); the transmission law tan(theta_out) = tan(theta)/cos(beta)
@@ -150,7 +152,9 @@ def cardan_error_max(beta):
 
 
 def fluctuation_rate(beta):
-    """Speed fluctuation U = (omega_max - omega_min)/omega_in = 1/cos(beta) - cos(beta) = sin(beta) tan(beta)."""
+    """Speed fluctuation U = (w_max - w_min)/w_in = 1/cos(beta) - cos(beta) = sin(beta) tan(beta) [-].
+
+    Dimensionless."""
     return np.sin(beta) * np.tan(beta)
 
 
@@ -170,7 +174,8 @@ def secondary_moment_in_plane(T_in, theta, beta):
 
 
 def offset_output_angle(theta, beta, psi):
-    """Output angle of a joint whose input yoke sits at ``psi`` from the reference: F(theta+psi, beta) - psi."""
+    """Output angle of a joint whose input yoke sits at ``psi`` from the reference [rad]:
+    F(theta + psi, beta) - psi."""
     return output_angle(theta + psi, beta) - psi
 
 

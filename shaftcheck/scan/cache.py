@@ -67,7 +67,7 @@ class UnitCache:
                 arrays = {k: data[k] for k in data.files if k != "meta"}
                 arrays["meta"] = json.loads(bytes(data["meta"]).decode())
             result = UnitResult.from_arrays(arrays)
-        except Exception:  # noqa: BLE001 - any unreadable entry is recomputed
+        except Exception:
             self.corrupt += 1
             path.unlink(missing_ok=True)
             return None

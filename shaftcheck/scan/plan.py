@@ -80,7 +80,10 @@ class ScanPlan:
     def units(self) -> list[tuple[int, int, int]]:
         """(case index, speed index, beta index) of every unit of work, in a fixed order."""
         return [
-            (c, s, b) for c in range(len(self.cases)) for s in range(len(self.speeds)) for b in range(len(self.betas))
+            (c, s, b)
+            for c in range(len(self.cases))
+            for s in range(len(self.speeds))
+            for b in range(len(self.betas))
         ]
 
     def to_dict(self) -> dict[str, Any]:
@@ -120,8 +123,9 @@ class ScanPlan:
 # pieces of the plan, each a small function
 
 
-def automatic_dt(f_max: float, pulse_angle: float, prop_speed: float, steps_per_period: int,
-                 steps_per_pulse: int) -> float:
+def automatic_dt(
+    f_max: float, pulse_angle: float, prop_speed: float, steps_per_period: int, steps_per_pulse: int
+) -> float:
     """Time step [s] = min(1 / (steps_per_period * f_max), pulse duration / steps_per_pulse).
 
     f_max [Hz] is the highest natural frequency retained; the pulse lasts pulse_angle / prop_speed
@@ -136,7 +140,7 @@ def automatic_dt(f_max: float, pulse_angle: float, prop_speed: float, steps_per_
 
 def range_speeds(start_rpm: float, stop_rpm: float, step_rpm: float) -> list[float]:
     """start, start + step, ... up to and including stop (stop added when the step does not land on it)."""
-    n = int(math.floor((stop_rpm - start_rpm) / step_rpm + 1e-9))
+    n = math.floor((stop_rpm - start_rpm) / step_rpm + 1e-9)
     out = [start_rpm + i * step_rpm for i in range(n + 1)]
     if stop_rpm - out[-1] > 1e-6 * step_rpm:
         out.append(stop_rpm)
@@ -162,8 +166,15 @@ def merge_speeds(points: list[tuple[float, str, str]], tol_rpm: float) -> list[t
     return kept
 
 
-def speed_point(rpm: float, kind: str, label: str, gear_ratio: float, q_rated: float, w_rated: float,
-                bollard: tuple[float, float] | None) -> SpeedPoint:
+def speed_point(
+    rpm: float,
+    kind: str,
+    label: str,
+    gear_ratio: float,
+    q_rated: float,
+    w_rated: float,
+    bollard: tuple[float, float] | None,
+) -> SpeedPoint:
     """Operating point on the free-running propeller curve Q = q_rated (w/w_rated)^2, or on the
     bollard curve through (w_b, Q_b) for kind 'bollard'. gear_ratio = motor speed / propeller speed."""
     w = rpm * RPM
@@ -173,14 +184,20 @@ def speed_point(rpm: float, kind: str, label: str, gear_ratio: float, q_rated: f
         w0, q0 = w_rated, q_rated
     q_here = q0 * (w / w0) ** 2
     return SpeedPoint(
-        rpm=rpm, kind=kind, label=label, prop_speed=w, motor_speed=w * gear_ratio, q0=q0, w0=w0,
+        rpm=rpm,
+        kind=kind,
+        label=label,
+        prop_speed=w,
+        motor_speed=w * gear_ratio,
+        q0=q0,
+        w0=w0,
         feedforward_torque=q_here / gear_ratio,
     )
 
 
 def phases(step_deg: float) -> list[float]:
     """Ice start phases 0, step, ... < 360 deg."""
-    n = int(round(360.0 / step_deg))
+    n = round(360.0 / step_deg)
     if abs(n * step_deg - 360.0) > 1e-9:
         raise ValueError(f"phase_step must divide 360 deg (got {step_deg:g} deg)")
     return [i * step_deg for i in range(n)]

@@ -50,40 +50,98 @@ class ScanResult:
     meta: dict[str, Any] = field(default_factory=dict)
 
     ARRAY_FIELDS = (
-        "ok", "spring_max", "spring_min", "time_of_absmax", "beta_max", "beta_min", "prop_speed_min",
-        "motor_speed_min", "motor_torque_max", "phase_actual", "stalled", "stall_time", "vib_max", "vib_min", "dt", "periodicity",
-        "newton_per_step", "coupling_max", "steps", "seconds",
+        "ok",
+        "spring_max",
+        "spring_min",
+        "time_of_absmax",
+        "beta_max",
+        "beta_min",
+        "prop_speed_min",
+        "motor_speed_min",
+        "motor_torque_max",
+        "phase_actual",
+        "stalled",
+        "stall_time",
+        "vib_max",
+        "vib_min",
+        "dt",
+        "periodicity",
+        "newton_per_step",
+        "coupling_max",
+        "steps",
+        "seconds",
     )
 
     # ---- construction ---------------------------------------------------------------------------
     @staticmethod
-    def assemble(plan: ScanPlan, units: list[UnitResult], spring_names: list[str], joint_names: list[str],
-                 dynamic_joints: list[int], meta: dict[str, Any] | None = None) -> ScanResult:
+    def assemble(
+        plan: ScanPlan,
+        units: list[UnitResult],
+        spring_names: list[str],
+        joint_names: list[str],
+        dynamic_joints: list[int],
+        meta: dict[str, Any] | None = None,
+    ) -> ScanResult:
         C, S, B, P = len(plan.cases), len(plan.speeds), len(plan.betas), len(plan.phases_deg)
         N, J = len(spring_names), len(joint_names)
         z = np.zeros
         r = ScanResult(
-            plan=plan, spring_names=spring_names, joint_names=joint_names, dynamic_joints=dynamic_joints,
-            ok=np.zeros((C, S, B), dtype=bool), spring_max=z((C, S, B, P, N)), spring_min=z((C, S, B, P, N)),
-            time_of_absmax=z((C, S, B, P, N)), beta_max=z((C, S, B, P, J)), beta_min=z((C, S, B, P, J)),
-            prop_speed_min=z((C, S, B, P)), motor_speed_min=z((C, S, B, P)), motor_torque_max=z((C, S, B, P)),
-            phase_actual=z((C, S, B, P)), stalled=np.zeros((C, S, B, P), dtype=bool), stall_time=z((C, S, B, P)),
-            vib_max=z((C, S, B, N)), vib_min=z((C, S, B, N)), dt=z((C, S, B)),
-            periodicity=z((C, S, B)), newton_per_step=z((C, S, B)), coupling_max=z((C, S, B)),
-            steps=z((C, S, B)), seconds=z((C, S, B)), meta=dict(meta or {}),
+            plan=plan,
+            spring_names=spring_names,
+            joint_names=joint_names,
+            dynamic_joints=dynamic_joints,
+            ok=np.zeros((C, S, B), dtype=bool),
+            spring_max=z((C, S, B, P, N)),
+            spring_min=z((C, S, B, P, N)),
+            time_of_absmax=z((C, S, B, P, N)),
+            beta_max=z((C, S, B, P, J)),
+            beta_min=z((C, S, B, P, J)),
+            prop_speed_min=z((C, S, B, P)),
+            motor_speed_min=z((C, S, B, P)),
+            motor_torque_max=z((C, S, B, P)),
+            phase_actual=z((C, S, B, P)),
+            stalled=np.zeros((C, S, B, P), dtype=bool),
+            stall_time=z((C, S, B, P)),
+            vib_max=z((C, S, B, N)),
+            vib_min=z((C, S, B, N)),
+            dt=z((C, S, B)),
+            periodicity=z((C, S, B)),
+            newton_per_step=z((C, S, B)),
+            coupling_max=z((C, S, B)),
+            steps=z((C, S, B)),
+            seconds=z((C, S, B)),
+            meta=dict(meta or {}),
         )
         for u in units:
             c, s, b = u.case_index, u.speed_index, u.beta_index
             r.seconds[c, s, b] = u.seconds
             if not u.ok:
-                r.failures.append({
-                    "case": plan.cases[c].case, "speed_rpm": plan.speeds[s].rpm,
-                    "beta0_deg": math.degrees(plan.betas[b]), "kind": u.error_kind, "message": u.error,
-                })
+                r.failures.append(
+                    {
+                        "case": plan.cases[c].case,
+                        "speed_rpm": plan.speeds[s].rpm,
+                        "beta0_deg": math.degrees(plan.betas[b]),
+                        "kind": u.error_kind,
+                        "message": u.error,
+                    }
+                )
                 continue
             r.ok[c, s, b] = True
-            for name in ("spring_max", "spring_min", "time_of_absmax", "beta_max", "beta_min", "prop_speed_min",
-                         "motor_speed_min", "motor_torque_max", "phase_actual", "stalled", "stall_time", "vib_max", "vib_min"):
+            for name in (
+                "spring_max",
+                "spring_min",
+                "time_of_absmax",
+                "beta_max",
+                "beta_min",
+                "prop_speed_min",
+                "motor_speed_min",
+                "motor_torque_max",
+                "phase_actual",
+                "stalled",
+                "stall_time",
+                "vib_max",
+                "vib_min",
+            ):
                 getattr(r, name)[c, s, b] = getattr(u, name)
             for name in ("dt", "periodicity", "newton_per_step", "coupling_max", "steps"):
                 getattr(r, name)[c, s, b] = getattr(u, name)
@@ -127,9 +185,15 @@ class ScanResult:
         idx = np.unravel_index(int(np.argmax(values)), values.shape)
         c, s, b, p = (int(i) for i in idx)
         return {
-            "value": float(values[idx]), "case_index": c, "speed_index": s, "beta_index": b, "phase_index": p,
-            "case": self.plan.cases[c].case, "speed_rpm": self.plan.speeds[s].rpm,
-            "beta0_deg": math.degrees(self.plan.betas[b]), "phase_deg": self.plan.phases_deg[p],
+            "value": float(values[idx]),
+            "case_index": c,
+            "speed_index": s,
+            "beta_index": b,
+            "phase_index": p,
+            "case": self.plan.cases[c].case,
+            "speed_rpm": self.plan.speeds[s].rpm,
+            "beta0_deg": math.degrees(self.plan.betas[b]),
+            "phase_deg": self.plan.phases_deg[p],
             "time_s": float(self.time_of_absmax[c, s, b, p, spring]),
         }
 
@@ -158,9 +222,13 @@ class ScanResult:
             for name in ScanResult.ARRAY_FIELDS
         }
         return ScanResult(
-            plan=ScanPlan.from_dict(d["plan"]), spring_names=list(d["spring_names"]),
-            joint_names=list(d["joint_names"]), dynamic_joints=list(d["dynamic_joints"]),
-            failures=list(d["failures"]), meta=dict(d["meta"]), **arrays,
+            plan=ScanPlan.from_dict(d["plan"]),
+            spring_names=list(d["spring_names"]),
+            joint_names=list(d["joint_names"]),
+            dynamic_joints=list(d["dynamic_joints"]),
+            failures=list(d["failures"]),
+            meta=dict(d["meta"]),
+            **arrays,
         )
 
     def save(self, path: str | Path) -> None:
@@ -208,7 +276,12 @@ class ScanResult:
             for b, beta in enumerate(self.betas_deg):
                 if not self.ok[c, speed_index, b]:
                     continue
-                ax.plot(self.phases_deg, peak[c, speed_index, b] / 1e3, lw=1.0, label=f"case {cp.case}, β0 {beta:g}°")
+                ax.plot(
+                    self.phases_deg,
+                    peak[c, speed_index, b] / 1e3,
+                    lw=1.0,
+                    label=f"case {cp.case}, β0 {beta:g}°",
+                )
         ax.set_xlabel("ice start phase φ0 [deg]")
         ax.set_ylabel("peak |torque| [kN·m]")
         ax.set_xlim(0, 360)

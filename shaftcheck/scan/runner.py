@@ -109,8 +109,9 @@ def run_units(
                 finished(u, inputs.run(u))
         elif executor == "processes":
             ctx = get_context("spawn")
-            with ProcessPoolExecutor(max_workers=n_workers, mp_context=ctx, initializer=_init_worker,
-                                     initargs=(inputs,)) as pool:
+            with ProcessPoolExecutor(
+                max_workers=n_workers, mp_context=ctx, initializer=_init_worker, initargs=(inputs,)
+            ) as pool:
                 pending = {pool.submit(_work, u): u for u in todo}
                 while pending:
                     done_set, _ = wait(pending, return_when=FIRST_COMPLETED)
@@ -122,22 +123,35 @@ def run_units(
         else:
             raise ValueError(f"unknown executor {executor!r} (serial, processes, dask)")
     stats = {
-        "units": total, "computed": len(todo), "cached": total - len(todo), "corrupt_cache_entries": cache.corrupt,
-        "wall_seconds": time.perf_counter() - t0, "executor": executor,
+        "units": total,
+        "computed": len(todo),
+        "cached": total - len(todo),
+        "corrupt_cache_entries": cache.corrupt,
+        "wall_seconds": time.perf_counter() - t0,
+        "executor": executor,
         "workers": 1 if executor == "serial" else n_workers,
     }
     return [results[u] for u in units], stats
 
 
-def _run_dask(inputs: ScanInputs, todo: list[tuple[int, int, int]], finished: Callable, n_workers: int,
-              address: str | None) -> None:
+def _run_dask(
+    inputs: ScanInputs,
+    todo: list[tuple[int, int, int]],
+    finished: Callable,
+    n_workers: int,
+    address: str | None,
+) -> None:
     try:
         from dask.distributed import Client, LocalCluster, as_completed
     except ImportError as exc:  # pragma: no cover - depends on the optional extra
-        raise RuntimeError("the dask executor needs the 'dask' extra: pip install 'shaftcheck[dask]'") from exc
+        raise RuntimeError(
+            "the dask executor needs the 'dask' extra: pip install 'shaftcheck[dask]'"
+        ) from exc
     cluster = None
     if address in (None, "local"):
-        cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        cluster = LocalCluster(
+            n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None
+        )
         client = Client(cluster)
     else:
         client = Client(address)

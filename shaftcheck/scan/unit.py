@@ -58,16 +58,31 @@ class UnitResult:
     seconds: float = 0.0
 
     ARRAYS = (
-        "spring_max", "spring_min", "time_of_absmax", "beta_max", "beta_min", "prop_speed_min",
-        "motor_speed_min", "motor_torque_max", "phase_actual", "stalled", "stall_time", "vib_max", "vib_min",
+        "spring_max",
+        "spring_min",
+        "time_of_absmax",
+        "beta_max",
+        "beta_min",
+        "prop_speed_min",
+        "motor_speed_min",
+        "motor_torque_max",
+        "phase_actual",
+        "stalled",
+        "stall_time",
+        "vib_max",
+        "vib_min",
     )
     SCALARS = ("dt", "periodicity", "newton_per_step", "coupling_max", "steps", "seconds")
 
     def to_arrays(self) -> dict[str, Any]:
         d: dict[str, Any] = {k: getattr(self, k) for k in self.ARRAYS}
         meta = {
-            "case_index": self.case_index, "speed_index": self.speed_index, "beta_index": self.beta_index,
-            "ok": self.ok, "error": self.error, "error_kind": self.error_kind,
+            "case_index": self.case_index,
+            "speed_index": self.speed_index,
+            "beta_index": self.beta_index,
+            "ok": self.ok,
+            "error": self.error,
+            "error_kind": self.error_kind,
             **{k: getattr(self, k) for k in self.SCALARS},
         }
         d["meta"] = meta
@@ -77,8 +92,11 @@ class UnitResult:
     def from_arrays(d: dict[str, Any]) -> UnitResult:
         meta = d["meta"]
         u = UnitResult(
-            case_index=int(meta["case_index"]), speed_index=int(meta["speed_index"]),
-            beta_index=int(meta["beta_index"]), ok=bool(meta["ok"]), error=str(meta["error"]),
+            case_index=int(meta["case_index"]),
+            speed_index=int(meta["speed_index"]),
+            beta_index=int(meta["beta_index"]),
+            ok=bool(meta["ok"]),
+            error=str(meta["error"]),
             error_kind=str(meta["error_kind"]),
         )
         for k in UnitResult.ARRAYS:
@@ -92,20 +110,32 @@ def settings_for(plan: ScanPlan, case_index: int, speed_index: int) -> SolverSet
     return SolverSettings(dt=plan.dt[case_index][speed_index], **plan.settings)
 
 
-def operating_point(sysa: SystemArrays, plan: ScanPlan, speed_index: int, coord_ratios: np.ndarray) -> OperatingPoint:
+def operating_point(
+    sysa: SystemArrays, plan: ScanPlan, speed_index: int, coord_ratios: np.ndarray
+) -> OperatingPoint:
     sp = plan.speeds[speed_index]
     return OperatingPoint(
-        motor_speed=sp.motor_speed, feedforward_torque=sp.feedforward_torque, q0=sp.q0, w0=sp.w0,
+        motor_speed=sp.motor_speed,
+        feedforward_torque=sp.feedforward_torque,
+        q0=sp.q0,
+        w0=sp.w0,
         coordinate_speeds=coord_ratios * sp.motor_speed,
     )
 
 
 def where(plan: ScanPlan, c: int, s: int, b: int) -> PointInfo:
-    return PointInfo(case=plan.cases[c].case, speed_rpm=plan.speeds[s].rpm, beta0_deg=math.degrees(plan.betas[b]))
+    return PointInfo(
+        case=plan.cases[c].case, speed_rpm=plan.speeds[s].rpm, beta0_deg=math.degrees(plan.betas[b])
+    )
 
 
 def unit_steady_state(
-    sysa: SystemArrays, coord_ratios: np.ndarray, plan: ScanPlan, c: int, s: int, b: int,
+    sysa: SystemArrays,
+    coord_ratios: np.ndarray,
+    plan: ScanPlan,
+    c: int,
+    s: int,
+    b: int,
     phases_rad: np.ndarray,
 ) -> tuple[SystemArrays, OperatingPoint, SolverSettings, SteadyState]:
     """Steady state of unit (c, s, b) snapshotted at ``phases_rad``."""
@@ -129,26 +159,47 @@ def run_unit(
         sysb, op, st, steady = unit_steady_state(sysa, coord_ratios, plan, c, s, b, phases_rad)
         batch = ice_batch(sysb, op, st, steady, ice, where(plan, c, s, b))
     except AnalysisError as exc:
-        return UnitResult(c, s, b, ok=False, error=str(exc), error_kind=type(exc).__name__,
-                          seconds=time.perf_counter() - t0)
+        return UnitResult(
+            c, s, b, ok=False, error=str(exc), error_kind=type(exc).__name__, seconds=time.perf_counter() - t0
+        )
     total_steps = int(batch.steps.sum()) + steady.steps
     newton = float(batch.newton_iterations.sum() + steady.newton_iterations)
     rb_phase = np.mod(steady.snap_phase, 2 * math.pi)
     return UnitResult(
-        case_index=c, speed_index=s, beta_index=b, ok=True,
-        spring_max=batch.spring_max, spring_min=batch.spring_min, time_of_absmax=batch.time_of_absmax,
-        beta_max=batch.beta_max, beta_min=batch.beta_min, prop_speed_min=batch.prop_speed_min,
-        motor_speed_min=batch.motor_speed_min, motor_torque_max=batch.motor_torque_max,
-        phase_actual=rb_phase, stalled=batch.stalled, stall_time=batch.stall_time, vib_max=steady.vib_max, vib_min=steady.vib_min, dt=st.dt,
-        periodicity=steady.periodicity, newton_per_step=newton / max(total_steps, 1),
-        coupling_max=int(batch.coupling_max.max(initial=0)), steps=total_steps,
+        case_index=c,
+        speed_index=s,
+        beta_index=b,
+        ok=True,
+        spring_max=batch.spring_max,
+        spring_min=batch.spring_min,
+        time_of_absmax=batch.time_of_absmax,
+        beta_max=batch.beta_max,
+        beta_min=batch.beta_min,
+        prop_speed_min=batch.prop_speed_min,
+        motor_speed_min=batch.motor_speed_min,
+        motor_torque_max=batch.motor_torque_max,
+        phase_actual=rb_phase,
+        stalled=batch.stalled,
+        stall_time=batch.stall_time,
+        vib_max=steady.vib_max,
+        vib_min=steady.vib_min,
+        dt=st.dt,
+        periodicity=steady.periodicity,
+        newton_per_step=newton / max(total_steps, 1),
+        coupling_max=int(batch.coupling_max.max(initial=0)),
+        steps=total_steps,
         seconds=time.perf_counter() - t0,
     )
 
 
 def unit_history(
-    sysa: SystemArrays, coord_ratios: np.ndarray, plan: ScanPlan, unit: tuple[int, int, int], phase_deg: float,
-    ice: IceInput, record_every: int = 1,
+    sysa: SystemArrays,
+    coord_ratios: np.ndarray,
+    plan: ScanPlan,
+    unit: tuple[int, int, int],
+    phase_deg: float,
+    ice: IceInput,
+    record_every: int = 1,
 ):
     """Recompute the full time history of one phase of one unit (for plots and `simulate`)."""
     c, s, b = unit

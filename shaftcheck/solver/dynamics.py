@@ -55,7 +55,6 @@ from shaftcheck.solver.system import (
     J_JB,
     J_KB,
     J_PSI,
-    KIND_CARDAN,
     KIND_GEAR,
     KIND_INDEPENDENT,
     L_BEND_COORD,
@@ -75,7 +74,9 @@ from shaftcheck.solver.system import (
 _jit = njit(cache=True, fastmath=False, nogil=True, error_model="numpy")
 
 N_EXTRAS = 12
-X_MOTOR_T, X_Z, X_E, X_ICE, X_BEND, X_HYDRO, X_SAT, X_W_MOTOR, X_W_PROP, X_TH_PROP, X_TH_REF, X_W_REF = range(12)
+X_MOTOR_T, X_Z, X_E, X_ICE, X_BEND, X_HYDRO, X_SAT, X_W_MOTOR, X_W_PROP, X_TH_PROP, X_TH_REF, X_W_REF = range(
+    12
+)
 
 joint_terms_nb = _jit(_joints.joint_terms)
 spider_terms_nb = _jit(_joints.spider_terms)
@@ -264,35 +265,130 @@ def make_workspace(n, nb, nj, ns):
     K = MAX_DEPS
     L = K + 1
     return (
-        np.zeros(nb), -np.ones((nb, K), dtype=np.int64), np.zeros((nb, K)), np.zeros((nb, K, K)), np.zeros(nj),
-        np.zeros((n, n)), np.zeros(n), np.zeros((n, n)), np.zeros((n, n)), np.zeros(ns), np.zeros(N_EXTRAS),
-        np.zeros((nb, K)), np.zeros(nb),
-        np.empty(L, dtype=np.int64), np.zeros(L), np.zeros((L, L)), np.zeros(L), np.zeros((L, L)),
-        np.zeros(L), np.zeros(L), np.zeros(L), np.zeros(L), np.zeros(L), np.zeros(L),
+        np.zeros(nb),
+        -np.ones((nb, K), dtype=np.int64),
+        np.zeros((nb, K)),
+        np.zeros((nb, K, K)),
+        np.zeros(nj),
+        np.zeros((n, n)),
+        np.zeros(n),
+        np.zeros((n, n)),
+        np.zeros((n, n)),
+        np.zeros(ns),
+        np.zeros(N_EXTRAS),
+        np.zeros((nb, K)),
+        np.zeros(nb),
+        np.empty(L, dtype=np.int64),
+        np.zeros(L),
+        np.zeros((L, L)),
+        np.zeros(L),
+        np.zeros((L, L)),
+        np.zeros(L),
+        np.zeros(L),
+        np.zeros(L),
+        np.zeros(L),
+        np.zeros(L),
+        np.zeros(L),
         # 24..: Newton scratch (selection, a, v, residual, tangent, solution, previous q)
-        np.zeros(n, dtype=np.int64), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, n)), np.zeros(n),
+        np.zeros(n, dtype=np.int64),
+        np.zeros(n),
+        np.zeros(n),
+        np.zeros(n),
+        np.zeros((n, n)),
+        np.zeros(n),
         np.zeros(n),
     )
 
 
 @_jit
 def assemble(
-    q, v, a, body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm,
-    ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n, dt, want_tangent, ice_w=0.0, t_now=0.0,
+    q,
+    v,
+    a,
+    body_i,
+    body_f,
+    joint_i,
+    joint_f,
+    spring_i,
+    spring_f,
+    Cg,
+    load_i,
+    load_f,
+    curve,
+    harm,
+    ice,
+    ice_dphi,
+    ice_on,
+    th_p0,
+    psi_c,
+    z_n,
+    e_n,
+    dt,
+    want_tangent,
+    ice_w=0.0,
+    t_now=0.0,
 ):
     """Allocating front of ``assemble_into``; returns (M, rest, Kq, Cv, spring_T, extras)."""
     ws = make_workspace(q.size, body_i.shape[0], joint_i.shape[0], spring_i.shape[0])
     assemble_into(
-        q, v, a, body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm,
-        ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n, dt, want_tangent, ice_w, t_now, ws,
+        q,
+        v,
+        a,
+        body_i,
+        body_f,
+        joint_i,
+        joint_f,
+        spring_i,
+        spring_f,
+        Cg,
+        load_i,
+        load_f,
+        curve,
+        harm,
+        ice,
+        ice_dphi,
+        ice_on,
+        th_p0,
+        psi_c,
+        z_n,
+        e_n,
+        dt,
+        want_tangent,
+        ice_w,
+        t_now,
+        ws,
     )
     return ws[5], ws[6], ws[7], ws[8], ws[9], ws[10]
 
 
 @_jit
 def assemble_into(
-    q, v, a, body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm,
-    ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n, dt, want_tangent, ice_w, t_now, ws,
+    q,
+    v,
+    a,
+    body_i,
+    body_f,
+    joint_i,
+    joint_f,
+    spring_i,
+    spring_f,
+    Cg,
+    load_i,
+    load_f,
+    curve,
+    harm,
+    ice,
+    ice_dphi,
+    ice_on,
+    th_p0,
+    psi_c,
+    z_n,
+    e_n,
+    dt,
+    want_tangent,
+    ice_w,
+    t_now,
+    ws,
 ):
     """Mass matrix, the non-inertial residual part and (optionally) the Newton tangents.
 
@@ -627,8 +723,29 @@ def mass_matrix(q, body_i, body_f, joint_i, joint_f):
     harm = np.zeros((0, 3))
     ice = np.zeros((3, 2))
     M, _, _, _, _, _ = assemble(
-        q, z, z, body_i, body_f, joint_i, joint_f, ns0, sf0, Cg0, li, lf, curve, harm,
-        ice, 1.0, False, 0.0, 0.0, 0.0, 0.0, 0.0, False,
+        q,
+        z,
+        z,
+        body_i,
+        body_f,
+        joint_i,
+        joint_f,
+        ns0,
+        sf0,
+        Cg0,
+        li,
+        lf,
+        curve,
+        harm,
+        ice,
+        1.0,
+        False,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        False,
     )
     return M
 

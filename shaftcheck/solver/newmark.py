@@ -41,7 +41,7 @@ from shaftcheck.solver.dynamics import (
     body_jets,
     make_workspace,
 )
-from shaftcheck.solver.system import J_BCOORD, L_PHASE_BODY, L_PROP_BODY
+from shaftcheck.solver.system import J_BCOORD, L_PROP_BODY
 
 _jit = njit(cache=True, nogil=True, error_model="numpy")
 
@@ -105,8 +105,26 @@ def solve_small_into(A, b, n, x):
 
 @_jit
 def _newton(
-    q, q_n, v_n, a_n, dt, free, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
-    tol_q, tol_r, max_iter, ice_w, t_new, ws,
+    q,
+    q_n,
+    v_n,
+    a_n,
+    dt,
+    free,
+    sysargs,
+    ice,
+    ice_dphi,
+    ice_on,
+    th_p0,
+    psi_c,
+    z_n,
+    e_n,
+    tol_q,
+    tol_r,
+    max_iter,
+    ice_w,
+    t_new,
+    ws,
 ):
     """Newton iterations on the coordinates where ``free`` is True; q is updated in place.
 
@@ -131,8 +149,32 @@ def _newton(
             a[i] = c0 * (q[i] - q_n[i]) - 4.0 / dt * v_n[i] - a_n[i]
             v[i] = v_n[i] + 0.5 * dt * (a_n[i] + a[i])
         assemble_into(
-            q, v, a, body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm,
-            ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n, dt, True, ice_w, t_new, ws,
+            q,
+            v,
+            a,
+            body_i,
+            body_f,
+            joint_i,
+            joint_f,
+            spring_i,
+            spring_f,
+            Cg,
+            load_i,
+            load_f,
+            curve,
+            harm,
+            ice,
+            ice_dphi,
+            ice_on,
+            th_p0,
+            psi_c,
+            z_n,
+            e_n,
+            dt,
+            True,
+            ice_w,
+            t_new,
+            ws,
         )
         rnorm = 0.0
         for ii in range(nf):
@@ -170,13 +212,36 @@ def _newton(
 
 @_jit
 def newmark_step(
-    q_n, v_n, a_n, z_n, e_n, dt, fixed, beta_mask, coupling, coupling_tol, sysargs,
-    ice, ice_dphi, ice_on, th_p0, psi_c, tol_q, tol_r, max_iter, max_coupling, ice_w, t_new, ws,
-    free_all, free_t, free_b,
+    q_n,
+    v_n,
+    a_n,
+    z_n,
+    e_n,
+    dt,
+    fixed,
+    beta_mask,
+    coupling,
+    coupling_tol,
+    sysargs,
+    ice,
+    ice_dphi,
+    ice_on,
+    th_p0,
+    psi_c,
+    tol_q,
+    tol_r,
+    max_iter,
+    max_coupling,
+    ice_w,
+    t_new,
+    ws,
+    free_all,
+    free_t,
+    free_b,
 ):
     """One Newmark step. Returns (q, v, a, z, e, spring_T, extras, newton_iters, coupling_iters, status);
     spring_T and extras are views into the workspace (valid until the next step)."""
-    body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm = sysargs
+    _body_i, _body_f, _joint_i, _joint_f, _spring_i, _spring_f, _Cg, _load_i, _load_f, _curve, _harm = sysargs
     n = q_n.size
     q = q_n + dt * v_n + 0.25 * dt * dt * a_n  # predictor: constant-acceleration extrapolation (bounded)
     for i in range(n):
@@ -194,8 +259,26 @@ def newmark_step(
     b_prev = ws[30]
     if coupling == COUPLING_MONOLITHIC or not has_beta:
         it, ok, _ = _newton(
-            q, q_n, v_n, a_n, dt, free_all, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
-            tol_q, tol_r, max_iter, ice_w, t_new, ws,
+            q,
+            q_n,
+            v_n,
+            a_n,
+            dt,
+            free_all,
+            sysargs,
+            ice,
+            ice_dphi,
+            ice_on,
+            th_p0,
+            psi_c,
+            z_n,
+            e_n,
+            tol_q,
+            tol_r,
+            max_iter,
+            ice_w,
+            t_new,
+            ws,
         )
         iters += it
         if not ok:
@@ -211,13 +294,49 @@ def newmark_step(
             citers = k + 1
             b_prev[:] = q
             it, ok_t, _ = _newton(
-                q, q_n, v_n, a_n, dt, free_t, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
-                tol_q, tol_r, 1, ice_w, t_new, ws,
+                q,
+                q_n,
+                v_n,
+                a_n,
+                dt,
+                free_t,
+                sysargs,
+                ice,
+                ice_dphi,
+                ice_on,
+                th_p0,
+                psi_c,
+                z_n,
+                e_n,
+                tol_q,
+                tol_r,
+                1,
+                ice_w,
+                t_new,
+                ws,
             )
             iters += it
             it, ok_b, _ = _newton(
-                q, q_n, v_n, a_n, dt, free_b, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, z_n, e_n,
-                tol_q, tol_r, 1, ice_w, t_new, ws,
+                q,
+                q_n,
+                v_n,
+                a_n,
+                dt,
+                free_b,
+                sysargs,
+                ice,
+                ice_dphi,
+                ice_on,
+                th_p0,
+                psi_c,
+                z_n,
+                e_n,
+                tol_q,
+                tol_r,
+                1,
+                ice_w,
+                t_new,
+                ws,
             )
             iters += it
             change = 0.0
@@ -254,14 +373,39 @@ def newmark_step(
 
 
 @_jit
-def consistent_acceleration(q, v, z, e, fixed, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, ice_w=0.0, t_now=0.0):
+def consistent_acceleration(
+    q, v, z, e, fixed, sysargs, ice, ice_dphi, ice_on, th_p0, psi_c, ice_w=0.0, t_now=0.0
+):
     """Solve M(q) a = -(h + f - Q) for the free coordinates (a = 0 on prescribed ones)."""
     body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm = sysargs
     n = q.size
     a0 = np.zeros(n)
     M, rest, _, _, spring_T, extras = assemble(
-        q, v, a0, body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm,
-        ice, ice_dphi, ice_on, th_p0, psi_c, z, e, 0.0, False, ice_w, t_now,
+        q,
+        v,
+        a0,
+        body_i,
+        body_f,
+        joint_i,
+        joint_f,
+        spring_i,
+        spring_f,
+        Cg,
+        load_i,
+        load_f,
+        curve,
+        harm,
+        ice,
+        ice_dphi,
+        ice_on,
+        th_p0,
+        psi_c,
+        z,
+        e,
+        0.0,
+        False,
+        ice_w,
+        t_now,
     )
     nf = 0
     for i in range(n):
@@ -311,9 +455,34 @@ def _body_angle_speed(q, v, body, body_i, body_f, joint_i, joint_f):
 
 @_jit
 def integrate(
-    q0, v0, a0, z0, e0, t0, dt, nsteps, fixed, beta_mask, coupling, coupling_tol, sysargs,
-    ice, ice_dphi, ice_on, th_p0, psi_c, phi_end, tol_q, tol_r, max_iter, max_coupling,
-    min_prop_speed, record_every, phase_targets, ice_w=0.0, stop_after_targets=False,
+    q0,
+    v0,
+    a0,
+    z0,
+    e0,
+    t0,
+    dt,
+    nsteps,
+    fixed,
+    beta_mask,
+    coupling,
+    coupling_tol,
+    sysargs,
+    ice,
+    ice_dphi,
+    ice_on,
+    th_p0,
+    psi_c,
+    phi_end,
+    tol_q,
+    tol_r,
+    max_iter,
+    max_coupling,
+    min_prop_speed,
+    record_every,
+    phase_targets,
+    ice_w=0.0,
+    stop_after_targets=False,
 ):
     """March up to ``nsteps`` steps (or, when ``ice_on``, until the propeller has turned ``phi_end``
     since th_p0), tracking envelopes; optionally record histories and capture phase snapshots.
@@ -330,7 +499,7 @@ def integrate(
        hist_t, hist_q, hist_v, hist_T, hist_x,  (every ``record_every`` steps, 0 = none)
        snap_q, snap_v, snap_z, snap_e, snap_t, snap_phase)
     """
-    body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm = sysargs
+    body_i, _body_f, joint_i, _joint_f, spring_i, _spring_f, _Cg, _load_i, _load_f, _curve, _harm = sysargs
     n = q0.size
     ns = spring_i.shape[0]
     nj = joint_i.shape[0]
@@ -414,9 +583,32 @@ def integrate(
                 th_s = th_r
             else:
                 sq, sv, _, sz, se, _, sx, _, _, st = newmark_step(
-                    q, v, a, z, e, frac * dt, fixed, beta_mask, coupling, coupling_tol, sysargs,
-                    ice, ice_dphi, ice_on, th_p0, psi_c, tol_q, tol_r, max_iter, max_coupling, ice_w,
-                    t + frac * dt, ws, free_all, free_t, free_b,
+                    q,
+                    v,
+                    a,
+                    z,
+                    e,
+                    frac * dt,
+                    fixed,
+                    beta_mask,
+                    coupling,
+                    coupling_tol,
+                    sysargs,
+                    ice,
+                    ice_dphi,
+                    ice_on,
+                    th_p0,
+                    psi_c,
+                    tol_q,
+                    tol_r,
+                    max_iter,
+                    max_coupling,
+                    ice_w,
+                    t + frac * dt,
+                    ws,
+                    free_all,
+                    free_t,
+                    free_b,
                 )
                 if st != ST_OK:
                     status = st
@@ -436,9 +628,32 @@ def integrate(
             break
         h = dt
         qn, vn, an, zn, en, sT, ex, it, cit, st = newmark_step(
-            q, v, a, z, e, h, fixed, beta_mask, coupling, coupling_tol, sysargs,
-            ice, ice_dphi, ice_on, th_p0, psi_c, tol_q, tol_r, max_iter, max_coupling, ice_w, t + h,
-            ws, free_all, free_t, free_b,
+            q,
+            v,
+            a,
+            z,
+            e,
+            h,
+            fixed,
+            beta_mask,
+            coupling,
+            coupling_tol,
+            sysargs,
+            ice,
+            ice_dphi,
+            ice_on,
+            th_p0,
+            psi_c,
+            tol_q,
+            tol_r,
+            max_iter,
+            max_coupling,
+            ice_w,
+            t + h,
+            ws,
+            free_all,
+            free_t,
+            free_b,
         )
         newton_total += it
         coupling_total += cit
@@ -512,18 +727,62 @@ def integrate(
             status = ST_STEP_LIMIT
             fail_step = step
     return (
-        q, v, a, z, e, t, step, status, fail_step,
-        env_max, env_min, t_absmax, beta_max, beta_min, prop_w_min, motor_w_min, motor_T_max,
-        newton_total, coupling_total, coupling_max,
-        hist_t[:rec], hist_q[:rec], hist_v[:rec], hist_T[:rec], hist_x[:rec],
-        snap_q[:isnap], snap_v[:isnap], snap_z[:isnap], snap_e[:isnap], snap_t[:isnap], snap_phase[:isnap],
+        q,
+        v,
+        a,
+        z,
+        e,
+        t,
+        step,
+        status,
+        fail_step,
+        env_max,
+        env_min,
+        t_absmax,
+        beta_max,
+        beta_min,
+        prop_w_min,
+        motor_w_min,
+        motor_T_max,
+        newton_total,
+        coupling_total,
+        coupling_max,
+        hist_t[:rec],
+        hist_q[:rec],
+        hist_v[:rec],
+        hist_T[:rec],
+        hist_x[:rec],
+        snap_q[:isnap],
+        snap_v[:isnap],
+        snap_z[:isnap],
+        snap_e[:isnap],
+        snap_t[:isnap],
+        snap_phase[:isnap],
     )
 
 
 @_jit
 def run_phase_batch(
-    snap_q, snap_v, snap_z, snap_e, snap_t, dt, max_steps, fixed, beta_mask, coupling, coupling_tol,
-    sysargs, ice, ice_dphi, phi_end, tol_q, tol_r, max_iter, max_coupling, min_prop_speed,
+    snap_q,
+    snap_v,
+    snap_z,
+    snap_e,
+    snap_t,
+    dt,
+    max_steps,
+    fixed,
+    beta_mask,
+    coupling,
+    coupling_tol,
+    sysargs,
+    ice,
+    ice_dphi,
+    phi_end,
+    tol_q,
+    tol_r,
+    max_iter,
+    max_coupling,
+    min_prop_speed,
 ):
     """Run the ice sequence from every snapshot; only envelopes leave the kernel.
 
@@ -531,7 +790,7 @@ def run_phase_batch(
     beta_max[p, nj], beta_min[p, nj], prop_w_min[p], motor_w_min[p], motor_T_max[p], status[p],
     fail_time[p], newton[p], coupling_max[p], steps[p].
     """
-    body_i, body_f, joint_i, joint_f, spring_i, spring_f, Cg, load_i, load_f, curve, harm = sysargs
+    body_i, body_f, joint_i, joint_f, spring_i, _spring_f, _Cg, load_i, _load_f, _curve, _harm = sysargs
     P = snap_q.shape[0]
     ns = spring_i.shape[0]
     nj = joint_i.shape[0]
@@ -559,9 +818,32 @@ def run_phase_batch(
             q0, v0, snap_z[p], snap_e[p], fixed, sysargs, ice, ice_dphi, True, th_p0, psi_c
         )
         res = integrate(
-            q0, v0, a0, snap_z[p], snap_e[p], 0.0, dt, max_steps, fixed, beta_mask, coupling, coupling_tol,
-            sysargs, ice, ice_dphi, True, th_p0, psi_c, phi_end, tol_q, tol_r, max_iter, max_coupling,
-            min_prop_speed, 0, empty,
+            q0,
+            v0,
+            a0,
+            snap_z[p],
+            snap_e[p],
+            0.0,
+            dt,
+            max_steps,
+            fixed,
+            beta_mask,
+            coupling,
+            coupling_tol,
+            sysargs,
+            ice,
+            ice_dphi,
+            True,
+            th_p0,
+            psi_c,
+            phi_end,
+            tol_q,
+            tol_r,
+            max_iter,
+            max_coupling,
+            min_prop_speed,
+            0,
+            empty,
         )
         out_status[p] = res[7]
         out_tfail[p] = res[5]
@@ -577,6 +859,17 @@ def run_phase_batch(
         out_newton[p] = res[17]
         out_cmax[p] = res[19]
     return (
-        out_max, out_min, out_tmax, out_bmax, out_bmin, out_pw, out_mw, out_mT, out_status, out_tfail,
-        out_newton, out_cmax, out_steps,
+        out_max,
+        out_min,
+        out_tmax,
+        out_bmax,
+        out_bmin,
+        out_pw,
+        out_mw,
+        out_mT,
+        out_status,
+        out_tfail,
+        out_newton,
+        out_cmax,
+        out_steps,
     )

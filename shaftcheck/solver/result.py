@@ -1,4 +1,4 @@
-"""Result object of one transient run (``shaftcheck simulate``): histories, energy bookkeeping, JSON, plots."""
+"""Result of one transient run (``shaftcheck simulate``): histories, energy bookkeeping, JSON, plots."""
 
 from __future__ import annotations
 
@@ -44,8 +44,20 @@ class TransientResult:
     stalled: bool = False
     settings: dict[str, Any] = field(default_factory=dict)
 
-    ARRAYS = ("t", "spring_torque", "body_speed_rpm", "beta_deg", "motor_torque", "ice_torque", "bending_moment",
-              "hydro_torque", "kinetic", "potential", "dissipated", "work_in")
+    ARRAYS = (
+        "t",
+        "spring_torque",
+        "body_speed_rpm",
+        "beta_deg",
+        "motor_torque",
+        "ice_torque",
+        "bending_moment",
+        "hydro_torque",
+        "kinetic",
+        "potential",
+        "dissipated",
+        "work_in",
+    )
 
     @property
     def energy_balance_error(self) -> float:
@@ -60,21 +72,35 @@ class TransientResult:
         for i, name in enumerate(self.spring_names):
             col = self.spring_torque[:, i]
             k = int(np.argmax(np.abs(col)))
-            out["springs"][name] = {"peak_abs": float(abs(col[k])), "time_of_peak": float(self.t[k]),
-                                    "max": float(col.max()), "min": float(col.min()),
-                                    "amplitude": float(0.5 * (col.max() - col.min()))}
-        out["beta_deg"] = {n: {"max": float(self.beta_deg[:, j].max()), "min": float(self.beta_deg[:, j].min())}
-                           for j, n in enumerate(self.joint_names)}
-        out["propeller_speed_min_rpm"] = float(self.body_speed_rpm[:, -1].min()) if self.body_speed_rpm.size else 0.0
+            out["springs"][name] = {
+                "peak_abs": float(abs(col[k])),
+                "time_of_peak": float(self.t[k]),
+                "max": float(col.max()),
+                "min": float(col.min()),
+                "amplitude": float(0.5 * (col.max() - col.min())),
+            }
+        out["beta_deg"] = {
+            n: {"max": float(self.beta_deg[:, j].max()), "min": float(self.beta_deg[:, j].min())}
+            for j, n in enumerate(self.joint_names)
+        }
+        out["propeller_speed_min_rpm"] = (
+            float(self.body_speed_rpm[:, -1].min()) if self.body_speed_rpm.size else 0.0
+        )
         out["stalled"] = self.stalled
         out["energy_balance_error"] = self.energy_balance_error
         return out
 
     # ---- persistence ---------------------------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
-        d: dict[str, Any] = {"schema": SCHEMA, "point": self.point, "spring_names": self.spring_names,
-                             "body_names": self.body_names, "joint_names": self.joint_names,
-                             "stalled": self.stalled, "settings": self.settings}
+        d: dict[str, Any] = {
+            "schema": SCHEMA,
+            "point": self.point,
+            "spring_names": self.spring_names,
+            "body_names": self.body_names,
+            "joint_names": self.joint_names,
+            "stalled": self.stalled,
+            "settings": self.settings,
+        }
         for k in self.ARRAYS:
             d[k] = np.asarray(getattr(self, k)).tolist()
         return d
@@ -87,9 +113,15 @@ class TransientResult:
         for k in ("spring_torque", "body_speed_rpm", "beta_deg"):
             if arrays[k].ndim == 1:
                 arrays[k] = arrays[k].reshape(arrays["t"].size, -1)
-        return TransientResult(point=d["point"], spring_names=d["spring_names"], body_names=d["body_names"],
-                               joint_names=d["joint_names"], stalled=bool(d["stalled"]), settings=d["settings"],
-                               **arrays)
+        return TransientResult(
+            point=d["point"],
+            spring_names=d["spring_names"],
+            body_names=d["body_names"],
+            joint_names=d["joint_names"],
+            stalled=bool(d["stalled"]),
+            settings=d["settings"],
+            **arrays,
+        )
 
     def save(self, path: str | Path) -> None:
         write_text(path, json.dumps(self.to_dict(), allow_nan=False))
@@ -100,12 +132,22 @@ class TransientResult:
 
     def to_csv(self) -> str:
         cols = ["t_s"] + [f"T[{n}]_Nm" for n in self.spring_names] + [f"n[{n}]_rpm" for n in self.body_names]
-        cols += [f"beta[{n}]_deg" for n in self.joint_names] + ["motor_torque_Nm", "ice_torque_Nm",
-                                                              "bending_moment_Nm"]
+        cols += [f"beta[{n}]_deg" for n in self.joint_names] + [
+            "motor_torque_Nm",
+            "ice_torque_Nm",
+            "bending_moment_Nm",
+        ]
         rows = [",".join(cols)]
         for i in range(self.t.size):
-            vals = [self.t[i], *self.spring_torque[i], *self.body_speed_rpm[i], *self.beta_deg[i],
-                    self.motor_torque[i], self.ice_torque[i], self.bending_moment[i]]
+            vals = [
+                self.t[i],
+                *self.spring_torque[i],
+                *self.body_speed_rpm[i],
+                *self.beta_deg[i],
+                self.motor_torque[i],
+                self.ice_torque[i],
+                self.bending_moment[i],
+            ]
             rows.append(",".join(repr(float(x)) for x in vals))
         return "\n".join(rows) + "\n"
 
@@ -133,9 +175,11 @@ class TransientResult:
             axes[2].legend(fontsize=7)
         axes[-1].set_xlabel("time from the first ice impact [s]")
         p = self.point
-        fig.suptitle(f"case {p.get('case')}, {p.get('speed_rpm', 0):.1f} rpm, φ0 = {p.get('phase_deg', 0):g}°, "
-                     f"β0 = {p.get('beta0_deg', 0):g}°" + (" — propeller stalled" if self.stalled else ""),
-                     fontsize=9)
+        fig.suptitle(
+            f"case {p.get('case')}, {p.get('speed_rpm', 0):.1f} rpm, φ0 = {p.get('phase_deg', 0):g}°, "
+            f"β0 = {p.get('beta0_deg', 0):g}°" + (" — propeller stalled" if self.stalled else ""),
+            fontsize=9,
+        )
         for ax in axes:
             ax.grid(True, alpha=0.3)
         fig.tight_layout()

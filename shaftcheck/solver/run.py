@@ -154,13 +154,17 @@ def _raise_status(status: int, t: float, step: int, where: PointInfo | None, ext
     if status == nm.ST_COUPLING:
         raise ConvergenceError("torsion-inclination coupling iterations did not converge" + extra, info)
     if status == nm.ST_STALL:
-        raise StallError("the propeller speed dropped to zero: the prime mover cannot carry the ice load" + extra, info)
+        raise StallError(
+            "the propeller speed dropped to zero: the prime mover cannot carry the ice load" + extra, info
+        )
     if status == nm.ST_BETA_RANGE:
         raise InclinationRangeError("a joint inclination left (0, 45) deg" + extra, info)
     if status == nm.ST_NONFINITE:
         raise AnalysisError("the state became non-finite" + extra, info)
     if status == nm.ST_STEP_LIMIT:
-        raise StallError("the milling sequence did not end within the step limit (speed collapse)" + extra, info)
+        raise StallError(
+            "the milling sequence did not end within the step limit (speed collapse)" + extra, info
+        )
     if status != nm.ST_OK:
         raise AnalysisError(f"solver status {status}" + extra, info)
 
@@ -186,7 +190,7 @@ def static_start(sysa: SystemArrays, op: OperatingPoint, settings: SolverSetting
     ice = IceInput.none()
     tq, tr = _tols(settings)
     for _ in range(50):
-        M, rest, Kq, Cv, _, _ = assemble(
+        _M, rest, Kq, _Cv, _, _ = assemble(
             q, v, np.zeros(n), *sysa.args(), ice.stacked(), ice.dphi, False, 0.0, 0.0, 0.0, 0.0, 0.0, True
         )
         r = rest[free]
@@ -236,11 +240,24 @@ def steady_state(
     if w_ref_body <= 0 or w_prop <= 0:
         raise AnalysisError("the operating speed must be positive", where)
     settle_time = settings.settle_revolutions * 2 * math.pi / w_prop
-    n_settle = max(1, int(math.ceil(settle_time / dt)))
+    n_settle = max(1, math.ceil(settle_time / dt))
     tq, tr = _tols(settings)
     common = (
-        fixed, sysa.beta_mask, settings.coupling_code(), settings.coupling_tol, args, ice_arr, ice.dphi,
-        False, 0.0, 0.0, 0.0, tq, tr, settings.max_newton, settings.max_coupling,
+        fixed,
+        sysa.beta_mask,
+        settings.coupling_code(),
+        settings.coupling_tol,
+        args,
+        ice_arr,
+        ice.dphi,
+        False,
+        0.0,
+        0.0,
+        0.0,
+        tq,
+        tr,
+        settings.max_newton,
+        settings.max_coupling,
         -1e300,
     )
     res = nm.integrate(q0, v0, a0, 0.0, 0.0, 0.0, dt, n_settle, *common, 0, np.zeros(0))
@@ -253,7 +270,7 @@ def steady_state(
     # more with the phase snapshots (side branches; the trajectory is the same whatever the phases)
     _, th = body_speeds(q, v, sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f)
     start = math.floor(th[rb] / (2 * math.pi)) + 1
-    n_rev = int(math.ceil(2 * math.pi / (w_ref_body * dt) * 1.5)) + 10
+    n_rev = math.ceil(2 * math.pi / (w_ref_body * dt) * 1.5) + 10
     envs = []
     for rev in range(2):
         target = np.array([(start + rev + 1) * 2 * math.pi])
@@ -287,10 +304,25 @@ def steady_state(
     newton += int(res[17])
     coupling += int(res[18])
     return SteadyState(
-        q=res[0], v=res[1], a=res[2], z=float(res[3]), e=float(res[4]), t=float(res[5]),
-        snap_q=snap[0], snap_v=snap[1], snap_z=snap[2], snap_e=snap[3], snap_t=snap[4], snap_phase=snap[5],
-        phases=phases, vib_max=envs[1][0], vib_min=envs[1][1], periodicity=periodicity,
-        steps=steps, newton_iterations=newton, coupling_iterations=coupling,
+        q=res[0],
+        v=res[1],
+        a=res[2],
+        z=float(res[3]),
+        e=float(res[4]),
+        t=float(res[5]),
+        snap_q=snap[0],
+        snap_v=snap[1],
+        snap_z=snap[2],
+        snap_e=snap[3],
+        snap_t=snap[4],
+        snap_phase=snap[5],
+        phases=phases,
+        vib_max=envs[1][0],
+        vib_min=envs[1][1],
+        periodicity=periodicity,
+        steps=steps,
+        newton_iterations=newton,
+        coupling_iterations=coupling,
     )
 
 
@@ -314,12 +346,29 @@ def ice_batch(
     phi_end = ice.span + settings.tail_revolutions * 2 * math.pi
     w_p = abs(op.w0) * 0 + max(1e-9, _prop_speed(sysa, steady))
     nominal_steps = phi_end / (w_p * settings.dt)
-    max_steps = int(math.ceil(3.0 * nominal_steps)) + 100
+    max_steps = math.ceil(3.0 * nominal_steps) + 100
     tq, tr = _tols(settings)
     out = nm.run_phase_batch(
-        steady.snap_q, steady.snap_v, steady.snap_z, steady.snap_e, steady.snap_t, settings.dt, max_steps,
-        fixed, sysa.beta_mask, settings.coupling_code(), settings.coupling_tol, sysa.args(), ice.stacked(),
-        ice.dphi, phi_end, tq, tr, settings.max_newton, settings.max_coupling, settings.min_prop_speed,
+        steady.snap_q,
+        steady.snap_v,
+        steady.snap_z,
+        steady.snap_e,
+        steady.snap_t,
+        settings.dt,
+        max_steps,
+        fixed,
+        sysa.beta_mask,
+        settings.coupling_code(),
+        settings.coupling_tol,
+        sysa.args(),
+        ice.stacked(),
+        ice.dphi,
+        phi_end,
+        tq,
+        tr,
+        settings.max_newton,
+        settings.max_coupling,
+        settings.min_prop_speed,
     )
     status = out[8]
     stalled = status == nm.ST_STALLED
@@ -327,13 +376,27 @@ def ice_batch(
     if bad.size:
         p = int(bad[0])
         info = where or PointInfo()
-        info = PointInfo(info.case, info.speed_rpm, math.degrees(steady.phases[p]), info.beta0_deg, None, None)
-        _raise_status(int(status[p]), float(out[9][p]), int(out[12][p]), info, f" ({bad.size} phase(s) failed)")
+        info = PointInfo(
+            info.case, info.speed_rpm, math.degrees(steady.phases[p]), info.beta0_deg, None, None
+        )
+        _raise_status(
+            int(status[p]), float(out[9][p]), int(out[12][p]), info, f" ({bad.size} phase(s) failed)"
+        )
     return BatchResult(
-        phases=steady.phases.copy(), spring_max=out[0], spring_min=out[1], time_of_absmax=out[2],
-        beta_max=out[3], beta_min=out[4], prop_speed_min=out[5], motor_speed_min=out[6],
-        motor_torque_max=out[7], newton_iterations=out[10], coupling_max=out[11], steps=out[12],
-        stalled=stalled, stall_time=np.where(stalled, out[9], 0.0),
+        phases=steady.phases.copy(),
+        spring_max=out[0],
+        spring_min=out[1],
+        time_of_absmax=out[2],
+        beta_max=out[3],
+        beta_min=out[4],
+        prop_speed_min=out[5],
+        motor_speed_min=out[6],
+        motor_torque_max=out[7],
+        newton_iterations=out[10],
+        coupling_max=out[11],
+        steps=out[12],
+        stalled=stalled,
+        stall_time=np.where(stalled, out[9], 0.0),
     )
 
 
@@ -367,12 +430,35 @@ def ice_history(
     ice_arr = ice.stacked()
     a0, _, _ = nm.consistent_acceleration(q0, v0, z0, e0, fixed, args, ice_arr, ice.dphi, True, th_p0, th_p0)
     phi_end = ice.span + settings.tail_revolutions * 2 * math.pi
-    max_steps = int(math.ceil(3.0 * phi_end / (max(w[pb], 1e-9) * settings.dt))) + 100
+    max_steps = math.ceil(3.0 * phi_end / (max(w[pb], 1e-9) * settings.dt)) + 100
     tq, tr = _tols(settings)
     res = nm.integrate(
-        q0, v0, a0, z0, e0, 0.0, settings.dt, max_steps, fixed, sysa.beta_mask, settings.coupling_code(),
-        settings.coupling_tol, args, ice_arr, ice.dphi, True, th_p0, th_p0, phi_end, tq, tr,
-        settings.max_newton, settings.max_coupling, settings.min_prop_speed, record_every, np.zeros(0),
+        q0,
+        v0,
+        a0,
+        z0,
+        e0,
+        0.0,
+        settings.dt,
+        max_steps,
+        fixed,
+        sysa.beta_mask,
+        settings.coupling_code(),
+        settings.coupling_tol,
+        args,
+        ice_arr,
+        ice.dphi,
+        True,
+        th_p0,
+        th_p0,
+        phi_end,
+        tq,
+        tr,
+        settings.max_newton,
+        settings.max_coupling,
+        settings.min_prop_speed,
+        record_every,
+        np.zeros(0),
     )
     _check(res, where)
     stalled = int(res[7]) == nm.ST_STALLED
@@ -382,8 +468,16 @@ def ice_history(
         speeds[i], _ = body_speeds(hq[i], hv[i], sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f)
     hx = res[24]
     return History(
-        t=res[20], q=hq, v=hv, spring_torque=res[23], motor_torque=hx[:, 0], ice_torque=hx[:, 3],
-        bending_moment=hx[:, 4], hydro_torque=hx[:, 5], body_speed=speeds, stalled=stalled,
+        t=res[20],
+        q=hq,
+        v=hv,
+        spring_torque=res[23],
+        motor_torque=hx[:, 0],
+        ice_torque=hx[:, 3],
+        bending_moment=hx[:, 4],
+        hydro_torque=hx[:, 5],
+        body_speed=speeds,
+        stalled=stalled,
     )
 
 
@@ -430,22 +524,69 @@ def march(
     ice_arr = ice.stacked()
     q0 = np.asarray(q0, dtype=float).copy()
     v0 = np.asarray(v0, dtype=float).copy()
-    a0, _, _ = nm.consistent_acceleration(q0, v0, z0, 0.0, fixed, args, ice_arr, ice.dphi, ice_on,
-                                          ice_start_angle, ice_start_angle, ice_time_speed, 0.0)
+    a0, _, _ = nm.consistent_acceleration(
+        q0,
+        v0,
+        z0,
+        0.0,
+        fixed,
+        args,
+        ice_arr,
+        ice.dphi,
+        ice_on,
+        ice_start_angle,
+        ice_start_angle,
+        ice_time_speed,
+        0.0,
+    )
     code = SolverSettings(dt=dt, coupling=coupling).coupling_code()
     res = nm.integrate(
-        q0, v0, a0, z0, 0.0, 0.0, dt, nsteps, fixed, sysa.beta_mask, code, coupling_tol, args, ice_arr, ice.dphi,
-        ice_on, ice_start_angle, ice_start_angle, 1e300, tol_q, tol_r, 50, 200, -1e300, record_every, np.zeros(0),
+        q0,
+        v0,
+        a0,
+        z0,
+        0.0,
+        0.0,
+        dt,
+        nsteps,
+        fixed,
+        sysa.beta_mask,
+        code,
+        coupling_tol,
+        args,
+        ice_arr,
+        ice.dphi,
+        ice_on,
+        ice_start_angle,
+        ice_start_angle,
+        1e300,
+        tol_q,
+        tol_r,
+        50,
+        200,
+        -1e300,
+        record_every,
+        np.zeros(0),
         ice_time_speed,
     )
     _check(res, None)
     hx = res[24]
     hist = History(
-        t=res[20], q=res[21], v=res[22], spring_torque=res[23], motor_torque=hx[:, 0], ice_torque=hx[:, 3],
-        bending_moment=hx[:, 4], hydro_torque=hx[:, 5],
+        t=res[20],
+        q=res[21],
+        v=res[22],
+        spring_torque=res[23],
+        motor_torque=hx[:, 0],
+        ice_torque=hx[:, 3],
+        bending_moment=hx[:, 4],
+        hydro_torque=hx[:, 5],
     )
-    return hist, {"newton": int(res[17]), "coupling": int(res[18]), "coupling_max": int(res[19]),
-                  "steps": int(res[6])}
+    return hist, {
+        "newton": int(res[17]),
+        "coupling": int(res[18]),
+        "coupling_max": int(res[19]),
+        "steps": int(res[6]),
+    }
 
 
 def energy_terms(sysa: SystemArrays, q: np.ndarray, v: np.ndarray) -> tuple[float, float, float]:
@@ -456,8 +597,11 @@ def energy_terms(sysa: SystemArrays, q: np.ndarray, v: np.ndarray) -> tuple[floa
     from shaftcheck.solver.dynamics import kinetic_energy, potential_energy
 
     T = float(kinetic_energy(q, v, sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f))
-    V = float(potential_energy(q, sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f, sysa.spring_i,
-                               sysa.spring_f))
+    V = float(
+        potential_energy(
+            q, sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f, sysa.spring_i, sysa.spring_f
+        )
+    )
     w, _ = body_speeds(q, v, sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f)
     P = 0.0
     for (a, b), (_, c) in zip(sysa.spring_i, sysa.spring_f, strict=True):

@@ -92,8 +92,19 @@ class SystemArrays:
         jf[:, J_BETA] = betas
         jf[:, J_BREST] = betas
         return SystemArrays(
-            self.body_i, self.body_f, self.joint_i, jf, self.spring_i, self.spring_f, self.global_damping,
-            self.load_i, self.load_f.copy(), self.torque_curve, self.harmonics, self.beta_mask, self.names,
+            self.body_i,
+            self.body_f,
+            self.joint_i,
+            jf,
+            self.spring_i,
+            self.spring_f,
+            self.global_damping,
+            self.load_i,
+            self.load_f.copy(),
+            self.torque_curve,
+            self.harmonics,
+            self.beta_mask,
+            self.names,
         )
 
     def with_loads(self, **values: float) -> SystemArrays:
@@ -103,13 +114,33 @@ class SystemArrays:
         for k, v in values.items():
             lf[keys[k]] = v
         return SystemArrays(
-            self.body_i, self.body_f, self.joint_i, self.joint_f, self.spring_i, self.spring_f,
-            self.global_damping, self.load_i, lf, self.torque_curve, self.harmonics, self.beta_mask, self.names,
+            self.body_i,
+            self.body_f,
+            self.joint_i,
+            self.joint_f,
+            self.spring_i,
+            self.spring_f,
+            self.global_damping,
+            self.load_i,
+            lf,
+            self.torque_curve,
+            self.harmonics,
+            self.beta_mask,
+            self.names,
         )
 
     def args(self) -> tuple:
         """The positional array arguments of the compiled kernels, in order."""
         return (
-            self.body_i, self.body_f, self.joint_i, self.joint_f, self.spring_i, self.spring_f,
-            self.global_damping, self.load_i, self.load_f, self.torque_curve, self.harmonics,
+            self.body_i,
+            self.body_f,
+            self.joint_i,
+            self.joint_f,
+            self.spring_i,
+            self.spring_f,
+            self.global_damping,
+            self.load_i,
+            self.load_f,
+            self.torque_curve,
+            self.harmonics,
         )
