@@ -783,8 +783,12 @@ def run_phase_batch(
     max_iter,
     max_coupling,
     min_prop_speed,
+    ice_w=0.0,
 ):
     """Run the ice sequence from every snapshot; only envelopes leave the kernel.
+
+    ``ice_w > 0`` makes the ice table follow time at that speed instead of the propeller angle (only
+    for comparisons with linear time-domain tools; the rules want the propeller angle).
 
     Returns per phase: env_max[p, ns], env_min[p, ns], t_absmax[p, ns] (time since ice start),
     beta_max[p, nj], beta_min[p, nj], prop_w_min[p], motor_w_min[p], motor_T_max[p], status[p],
@@ -815,7 +819,7 @@ def run_phase_batch(
         th_p0, _ = _body_angle_speed(q0, v0, pb, body_i, body_f, joint_i, joint_f)
         psi_c = th_p0
         a0, _, _ = consistent_acceleration(
-            q0, v0, snap_z[p], snap_e[p], fixed, sysargs, ice, ice_dphi, True, th_p0, psi_c
+            q0, v0, snap_z[p], snap_e[p], fixed, sysargs, ice, ice_dphi, True, th_p0, psi_c, ice_w, 0.0
         )
         res = integrate(
             q0,
@@ -844,6 +848,7 @@ def run_phase_batch(
             min_prop_speed,
             0,
             empty,
+            ice_w,
         )
         out_status[p] = res[7]
         out_tfail[p] = res[5]

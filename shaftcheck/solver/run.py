@@ -339,8 +339,11 @@ def ice_batch(
     steady: SteadyState,
     ice: IceInput,
     where: PointInfo | None = None,
+    ice_time_speed: float = 0.0,
 ) -> BatchResult:
-    """Run the ice sequence (plus the decay tail) from every snapshot of ``steady``."""
+    """Run the ice sequence (plus the decay tail) from every snapshot of ``steady``.
+
+    ``ice_time_speed > 0``: the table follows time at that speed (comparisons with linear tools only)."""
     sysa = sysa.with_loads(w_ref=op.motor_speed, t_ff=op.feedforward_torque, q0=op.q0, w0=op.w0)
     fixed = _fixed_mask(sysa)
     phi_end = ice.span + settings.tail_revolutions * 2 * math.pi
@@ -369,6 +372,7 @@ def ice_batch(
         settings.max_newton,
         settings.max_coupling,
         settings.min_prop_speed,
+        ice_time_speed,
     )
     status = out[8]
     stalled = status == nm.ST_STALLED

@@ -1,0 +1,47 @@
+"""Shared helpers of the benchmark scripts: machine and version facts printed with every figure."""
+
+from __future__ import annotations
+
+import os
+import platform
+import resource
+import sys
+
+
+def machine_facts() -> dict[str, str]:
+    import numba
+    import numpy
+    import scipy
+
+    cpu = "unknown"
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    from shaftcheck import __version__
+
+    return {
+        "machine": f"{platform.machine()}, {os.cpu_count()} cores, {cpu}",
+        "python": sys.version.split()[0],
+        "numpy": numpy.__version__,
+        "scipy": scipy.__version__,
+        "numba": numba.__version__,
+        "shaftcheck": __version__,
+        "command": " ".join([os.path.basename(sys.executable), *sys.argv]),
+    }
+
+
+def print_facts() -> None:
+    for k, v in machine_facts().items():
+        print(f"{k:>11}: {v}")
+
+
+def peak_rss_mib() -> float:
+    """Peak resident set size of this process and its finished children [MiB]."""
+    own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    return max(own, kids) / 1024.0
