@@ -1,0 +1,119 @@
+"""Layering (DESIGN §2): lower stages never import higher ones; the solver sees arrays only.
+
+Checked statically on the source (imports anywhere in a module, including inside functions)."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+PKG = Path(__file__).resolve().parent.parent / "shaftcheck"
+
+# stage -> shaftcheck modules it must not import (prefix match)
+FORBIDDEN = {
+    "solver": [
+        "shaftcheck.spec",
+        "shaftcheck.rules",
+        "shaftcheck.excitation",
+        "shaftcheck.scan",
+        "shaftcheck.verdict",
+        "shaftcheck.report",
+        "shaftcheck.cli",
+        "shaftcheck.pipeline",
+        "shaftcheck.model.assemble",
+        "shaftcheck.model.modes",
+        "shaftcheck.model.campbell",
+        "shaftcheck.model.shaftline",
+        "shaftcheck.model.compiled",
+    ],
+    "scan": [
+        "shaftcheck.spec",
+        "shaftcheck.rules",
+        "shaftcheck.excitation",
+        "shaftcheck.model",
+        "shaftcheck.verdict",
+        "shaftcheck.report",
+        "shaftcheck.cli",
+        "shaftcheck.pipeline",
+    ],
+    "model": [
+        "shaftcheck.spec.loader",
+        "shaftcheck.scan",
+        "shaftcheck.verdict",
+        "shaftcheck.report",
+        "shaftcheck.cli",
+        "shaftcheck.pipeline",
+        "yaml",
+    ],
+    "rules": [
+        "shaftcheck.model",
+        "shaftcheck.scan",
+        "shaftcheck.solver",
+        "shaftcheck.verdict",
+        "shaftcheck.report",
+        "shaftcheck.cli",
+        "shaftcheck.pipeline",
+    ],
+    "excitation": [
+        "shaftcheck.scan",
+        "shaftcheck.solver",
+        "shaftcheck.verdict",
+        "shaftcheck.report",
+        "shaftcheck.cli",
+        "shaftcheck.pipeline",
+    ],
+    "spec": [
+        "shaftcheck.model",
+        "shaftcheck.scan",
+        "shaftcheck.solver",
+        "shaftcheck.verdict",
+        "shaftcheck.report",
+        "shaftcheck.cli",
+        "shaftcheck.pipeline",
+        "shaftcheck.excitation",
+    ],
+    "report": [
+        "shaftcheck.solver",
+        "shaftcheck.scan.runner",
+        "shaftcheck.scan.unit",
+        "shaftcheck.pipeline",
+        "shaftcheck.cli",
+    ],
+    "verdict": ["shaftcheck.report", "shaftcheck.cli"],
+}
+
+
+def _imports(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    out: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            out.add(node.module)
+    return out
+
+
+@pytest.mark.parametrize("stage", sorted(FORBIDDEN))
+def test_stage_does_not_import_higher_stages(stage):
+    bad = []
+    for path in sorted((PKG / stage).rglob("*.py")):
+        for mod in _imports(path):
+            for forbidden in FORBIDDEN[stage]:
+                if mod == forbidden or mod.startswith(forbidden + "."):
+                    bad.append(f"{path.relative_to(PKG.parent)} imports {mod}")
+    assert not bad, "\n".join(bad)
+
+
+def test_solver_kernel_imports_only_numpy_numba_and_joint_math():
+    for name in ("dynamics.py", "newmark.py", "system.py"):
+        mods = {m for m in _imports(PKG / "solver" / name) if m.startswith("shaftcheck")}
+        assert mods <= {
+            "shaftcheck.model",
+            "shaftcheck.model.joints",
+            "shaftcheck.solver",
+            "shaftcheck.solver.dynamics",
+            "shaftcheck.solver.system",
+        }, mods
