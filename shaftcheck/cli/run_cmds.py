@@ -1,0 +1,404 @@
+"""``shaftcheck run`` (the whole analysis: scan, checks, results.json, junit.xml, dossier) and
+``shaftcheck diff`` (compare two results documents).
+
+Exit codes of ``run`` (DESIGN §1): 0 compliant, 1 not compliant, 2 bad input, 3 analysis failed.
+``diff`` exits 1 when a check turns from pass to fail, 2 when a file is not a results document, else 0.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.panel import Panel
+from rich.table import Table
+
+from shaftcheck.cli import app
+from shaftcheck.cli.common import (
+    Exit,
+    console,
+    fail,
+    handle_errors,
+    load_spec_or_exit,
+    print_json,
+    stdout_console,
+)
+from shaftcheck.errors import ShaftcheckError
+
+FORMATS = ("pdf", "html", "json", "junit")
+TABLE_WIDTH = 160  # characters, when stdout is not a terminal (logs, CI)
+EXECUTORS = ("serial", "processes", "dask")
+
+
+def _parse_formats(text: str, as_json: bool) -> list[str]:
+    items = [f.strip().lower() for f in text.split(",") if f.strip()]
+    bad = [f for f in items if f not in FORMATS]
+    if bad or not items:
+        fail(
+            f"--format takes a comma-separated list of {', '.join(FORMATS)}; got {text!r}",
+            Exit.BAD_INPUT,
+            as_json,
+        )
+    return list(dict.fromkeys(items))
+
+
+def _progress_bar(enabled: bool):  # -> (callback, context manager)
+    """A rich progress bar on stderr (grid points done/total, elapsed, ETA), or a no-op."""
+    import contextlib
+
+    if not enabled:
+        return None, contextlib.nullcontext()
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    bar = Progress(
+        TextColumn("scan"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("grid points"),
+        TimeElapsedColumn(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+        console=console,
+        transient=False,
+    )
+    task = bar.add_task("scan", total=None)
+
+    def progress(done: int, total: int, _unit: Any) -> None:
+        bar.update(task, completed=done, total=total)
+
+    return progress, bar
+
+
+def _out_console():  # -> rich Console
+    """stdout console; wide enough for the check table when stdout is a file or a pipe."""
+    from rich.console import Console
+
+    return stdout_console if stdout_console.is_terminal else Console(width=TABLE_WIDTH)
+
+
+def _summary_table(doc: dict[str, Any]) -> Table:
+    from shaftcheck.verdict.text import format_margin, format_quantity
+
+    v = doc["verdict"]
+    table = Table(
+        title=f"{doc['vessel']['name']}: checks ({doc['vessel']['rule_set']})", title_justify="left"
+    )
+    for col in ("component", "criterion", "demand", "capacity", "margin", "result", "clause"):
+        table.add_column(col, justify="right" if col in ("demand", "capacity", "margin") else "left")
+    for c in doc["checks"]:
+        result = "pass" if c["passed"] else "[bold red]FAIL[/]"
+        clause = c["clause"].split(" (")[0] if c["class_rule"] else "maker's data, not a class rule"
+        table.add_row(
+            c["component"],
+            c["criterion"],
+            format_quantity(c["demand"], c["unit"]),
+            format_quantity(c["capacity"], c["unit"]),
+            format_margin(c["margin"]),
+            result,
+            clause,
+        )
+    table.caption = v["summary"]
+    return table
+
+
+def _json_summary(
+    doc: dict[str, Any], file: Path, out: Path, written: list[str], extra: dict[str, Any]
+) -> dict[str, Any]:
+    v = doc["verdict"]
+    keys = (
+        "id",
+        "component",
+        "component_kind",
+        "criterion",
+        "rule_set",
+        "clause",
+        "status",
+        "demand",
+        "capacity",
+        "unit",
+        "utilisation",
+        "margin",
+        "passed",
+        "class_rule",
+        "worst",
+    )
+    return {
+        "ok": v["status"] == "compliant",
+        "exit_code": v["exit_code"],
+        "verdict": v["status"],
+        "summary": v["summary"],
+        "file": str(file),
+        "input_sha256": doc["input"]["sha256"],
+        "out": str(out),
+        "written": written,
+        "quick": v["quick"],
+        "checks": [{k: c.get(k) for k in keys} for c in doc["checks"]],
+        "notices": v["notices"],
+        "shortcut_applicable": doc["rule_loads"]["shortcut"]["applicable"],
+        "run": doc["scan"]["run"],
+        **extra,
+    }
+
+
+def _render_dossier(doc: dict[str, Any], out: Path, formats: list[str]) -> tuple[list[str], str | None]:
+    """Render the dossier with ``shaftcheck.report.render`` if this version has it."""
+    wanted = [f for f in formats if f in ("pdf", "html")]
+    if not wanted:
+        return [], None
+    try:
+        import shaftcheck.report as report
+    except ImportError:
+        report = None
+    render = getattr(report, "render", None)
+    if render is None:
+        return [], "dossier not rendered: this shaftcheck has no report renderer (shaftcheck.report.render)"
+    try:
+        written = render(doc, out, wanted)
+    except Exception as exc:  # the verdict stands; the dossier failure is reported
+        return [], f"dossier not rendered: {type(exc).__name__}: {exc}"
+    if isinstance(written, dict):
+        return [str(w) for w in written.values()], None
+    if isinstance(written, list | tuple):
+        return [str(w) for w in written], None
+    return [str(out / f"report.{f}") for f in wanted], None
+
+
+@app.command("run")
+def run_command(
+    file: Annotated[Path, typer.Argument(help="vessel.yaml specification")],
+    out: Annotated[Path, typer.Option("--out", help="output directory")] = Path("out"),
+    formats: Annotated[
+        str,
+        typer.Option(
+            "--format", help="comma-separated: pdf, html, json, junit (results.json is always written)"
+        ),
+    ] = "pdf,html,json,junit",
+    quick: Annotated[
+        bool,
+        typer.Option(
+            "--quick",
+            help="coarser scan for design iteration (phases every 10 deg, speed step x3); never the default, "
+            "the results say so and are not for submission",
+        ),
+    ] = False,
+    executor: Annotated[
+        str | None,
+        typer.Option("--executor", help="serial, processes or dask (default: analysis.executor of the spec)"),
+    ] = None,
+    workers: Annotated[
+        int | None, typer.Option("--workers", help="worker processes (default: all cores)")
+    ] = None,
+    dask: Annotated[
+        str | None, typer.Option("--dask", help="Dask scheduler address (tcp://host:8786) or 'local'")
+    ] = None,
+    no_cache: Annotated[
+        bool, typer.Option("--no-cache", help="do not read or write the result cache")
+    ] = False,
+    cache_dir: Annotated[
+        Path | None, typer.Option("--cache-dir", help="result cache directory (default: OUT/.cache)")
+    ] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", help="no progress bar or messages (CI)")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="machine-readable summary on stdout")] = False,
+) -> None:
+    """Run the rule ice analysis of FILE: scan, checks, results.json, junit.xml and the dossier.
+
+    Exit code 0 compliant, 1 not compliant, 2 bad input, 3 analysis failed.
+    """
+    fmts = _parse_formats(formats, as_json)
+    if executor is not None and executor not in EXECUTORS:
+        fail(f"--executor must be one of {', '.join(EXECUTORS)}, got {executor!r}", Exit.BAD_INPUT, as_json)
+    if workers is not None and workers < 1:
+        fail(f"--workers must be >= 1, got {workers}", Exit.BAD_INPUT, as_json)
+    if dask is not None and executor not in (None, "dask"):
+        fail(f"--dask needs the dask executor (got --executor {executor})", Exit.BAD_INPUT, as_json)
+    if out.exists() and not out.is_dir():
+        fail(f"--out {str(out)!r} exists and is not a directory", Exit.BAD_INPUT, as_json)
+    spec = load_spec_or_exit(file, as_json)
+    say = (lambda msg: None) if quiet else (lambda msg: console.print(msg, markup=False, highlight=False))
+    for w in spec.warnings:
+        say(w.format())
+
+    from shaftcheck import pipeline
+    from shaftcheck.model import build_model
+    from shaftcheck.verdict import build_results, save_results, write_junit
+    from shaftcheck.verdict.checks import notice
+
+    try:
+        line = build_model(spec)
+        plan = pipeline.make_plan(spec, line, quick=quick)
+    except ShaftcheckError as exc:
+        handle_errors(exc, as_json)
+    except ValueError as exc:
+        fail(f"cannot plan the scan: {exc}", Exit.BAD_INPUT, as_json)
+
+    ex = "dask" if dask is not None else (executor or spec.analysis.executor)
+    cache = None if no_cache else (cache_dir if cache_dir is not None else out / ".cache")
+    say(
+        f"{spec.vessel.name}: {plan.n_units} grid points ({len(plan.cases)} case(s) x "
+        f"{len(plan.speeds)} speed(s) "
+        f"x {len(plan.betas)} inclination(s)), {len(plan.phases_deg)} phases each; executor {ex}"
+        + (" (QUICK scan: not for submission)" if quick else "")
+    )
+    progress, bar = _progress_bar(not quiet and console.is_terminal)
+    try:
+        with bar:
+            scan = pipeline.run_scan(
+                line,
+                plan,
+                executor=ex,
+                workers=workers,
+                cache_dir=cache,
+                dask_address=dask,
+                progress=progress,
+            )
+    except ShaftcheckError as exc:
+        handle_errors(exc, as_json)
+    except KeyboardInterrupt:
+        fail(
+            "interrupted: finished grid points are cached; run again to resume", Exit.ANALYSIS_FAILED, as_json
+        )
+    except Exception as exc:  # executor/infrastructure failures: exit 3, no traceback
+        fail(f"analysis failed: {type(exc).__name__}: {exc}", Exit.ANALYSIS_FAILED, as_json)
+
+    post = None
+    post_note = None
+    post_fn = getattr(pipeline, "post_analyses", None)
+    if post_fn is not None and scan.ok.any():
+        say("post-analyses: worst-case histories, band amplitudes, dt and coupling checks")
+        try:
+            post = post_fn(line, plan, scan)
+        except Exception as exc:  # a notice; the scan verdict stands
+            post_note = (
+                f"post-analyses failed ({type(exc).__name__}: {exc}): no histories or convergence checks"
+            )
+    try:
+        doc = build_results(spec, line, plan, scan, post)
+    except ShaftcheckError as exc:
+        handle_errors(exc, as_json)
+    except ValueError as exc:
+        fail(f"analysis failed: {exc}", Exit.ANALYSIS_FAILED, as_json)
+    if post_note:
+        doc["verdict"]["notices"].append(notice("post", "warning", post_note))
+
+    written: list[str] = []
+    try:
+        save_results(doc, out / "results.json")
+        written.append(str(out / "results.json"))
+        if "junit" in fmts:
+            write_junit(doc, out / "junit.xml")
+            written.append(str(out / "junit.xml"))
+    except OSError as exc:
+        fail(f"cannot write to {str(out)!r}: {exc.strerror or exc}", Exit.BAD_INPUT, as_json)
+    dossier, dossier_note = _render_dossier(doc, out, fmts)
+    written += dossier
+
+    v = doc["verdict"]
+    code = int(v["exit_code"])
+    if as_json:
+        print_json(_json_summary(doc, file, out, written, {"dossier_note": dossier_note}))
+        raise typer.Exit(code)
+    sout = _out_console()
+    if not quiet or code:
+        sout.print(_summary_table(doc))
+    for n in v["notices"]:
+        if n["kind"] == "stall":
+            sout.print(Panel(n["message"], title="propeller stall", border_style="yellow"))
+        elif n["severity"] in ("error", "warning") and (not quiet or n["severity"] == "error"):
+            console.print(f"{n['severity']}: {n['message']}", markup=False, highlight=False)
+    if dossier_note:
+        console.print(f"note: {dossier_note}", markup=False, highlight=False)
+    for w in written:
+        say(f"wrote {w}")
+    style = {0: "bold green", 1: "bold red", 3: "bold red"}.get(code, "bold")
+    sout.print(f"[{style}]{v['status'].upper()}[/] (exit {code}): {v['summary']}", highlight=False)
+    raise typer.Exit(code)
+
+
+# --------------------------------------------------------------------------------------------------
+# diff
+
+
+def _fmt_change(x: float | None) -> str:
+    return "-" if x is None or not math.isfinite(x) else f"{100 * x:+.2f} %"
+
+
+@app.command("diff")
+def diff_command(
+    old: Annotated[Path, typer.Argument(help="results.json of the reference design")],
+    new: Annotated[Path, typer.Argument(help="results.json of the changed design")],
+    as_json: Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")] = False,
+) -> None:
+    """Changed demands and margins and verdict flips between two results.json files.
+
+    Exit code 1 when a check turns from pass to fail, 2 when a file is not a results document, else 0.
+    """
+    from shaftcheck.verdict import ResultsError, diff_results, load_results
+    from shaftcheck.verdict.text import format_margin, format_quantity
+
+    try:
+        a = load_results(old)
+        b = load_results(new)
+    except ResultsError as exc:
+        fail(str(exc), Exit.BAD_INPUT, as_json)
+    d = diff_results(a, b)
+    code = int(d["exit_code"])
+    if as_json:
+        print_json({"ok": code == 0, "old": str(old), "new": str(new), **d})
+        raise typer.Exit(code)
+    out = _out_console()
+    vd = d["verdict"]
+    out.print(
+        f"verdict: {vd['old']} -> {vd['new']}" + ("" if vd["changed"] else " (unchanged)"), highlight=False
+    )
+    if d["input"]["changed"]:
+        out.print(f"input: {d['input']['old_sha256']} -> {d['input']['new_sha256']}", highlight=False)
+    if d["flips"]:
+        t = Table(title="checks that changed result", title_justify="left")
+        for col in ("check", "change", "demand old -> new", "capacity", "margin old -> new", "clause"):
+            t.add_column(col)
+        for f in d["flips"]:
+            style = "bold red" if f["direction"] == "pass->fail" else "green"
+            t.add_row(
+                f["id"],
+                f"[{style}]{f['direction']}[/]",
+                format_quantity(f["demand_old"], f["unit"])
+                + " -> "
+                + format_quantity(f["demand_new"], f["unit"]),
+                format_quantity(f["capacity_new"], f["unit"]),
+                f"{format_margin(f['margin_old'])} -> {format_margin(f['margin_new'])}",
+                f["clause"],
+            )
+        out.print(t)
+    if d["changed"]:
+        t = Table(title="changed demands and margins", title_justify="left")
+        for col in ("check", "demand old", "demand new", "change", "margin old", "margin new"):
+            t.add_column(col, justify="left" if col == "check" else "right")
+        for c in d["changed"]:
+            t.add_row(
+                c["id"],
+                format_quantity(c["demand_old"], c["unit"]),
+                format_quantity(c["demand_new"], c["unit"]),
+                _fmt_change(c["demand_relative_change"]),
+                format_margin(c["margin_old"]),
+                format_margin(c["margin_new"]),
+            )
+        out.print(t)
+    else:
+        out.print("no demand, capacity or margin changed", highlight=False)
+    for k in ("added", "removed"):
+        if d[k]:
+            out.print(f"{k}: " + ", ".join(d[k]), highlight=False)
+    if d["regressions"]:
+        out.print(f"[bold red]{d['regressions']} check(s) turned from pass to fail[/]")
+    sys.stdout.flush()
+    raise typer.Exit(code)

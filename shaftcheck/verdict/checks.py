@@ -1,0 +1,788 @@
+"""The verdict: every acceptance criterion of the shaft line, evaluated over the whole scan grid.
+
+Per component the torque quantities come from the scan envelopes (DESIGN §6):
+
+* Q_peak = the largest |T| over the ice sequence at any grid point (case, speed, beta0, phase), mean
+  torques included (FSICR 2017 / UR I3 Rev.2: KR Ch 1 605.6(4), KR Ch 2 305.6(3));
+* Q_Amax = the largest (max - min)/2 over the sequence at any grid point (KR Ch 2 305.6(3));
+* the steady vibratory amplitude before the ice, (max - min)/2 of the periodic steady state, per speed
+  (the Cardan-joint and prime-mover orders; UR M68 via KR 5-4 202.1).
+
+Criteria (each a function of :mod:`shaftcheck.rules`):
+
+* shafts, Polar rules (``iacs-ur-i3-rev2``): required diameter for Q_peak, S = 1.5 plain / alpha_t with
+  S = 1.0 notched (KR Ch 2 306);
+* shafts, Baltic rules (``fsicr-2017``): yield safety 1.3 on Q_peak and fatigue safety 1.5 on Q_Amax
+  applied to the nominal shear stress (KR Ch 1 606.4, method DERIVED: docs/rules.md decision 9);
+* elastic couplings: Q_peak < 0.8 T_Kmax and, when rated, the three fatigue checks (KR Ch 2 306.5(7));
+* clutches: 1.3 Q_peak <= static friction torque (KR Ch 2 306);
+* Cardan joints: peak transmitted torque <= the maker's T_peak: maker's data, not a class rule;
+* UR M68 tau_C(lambda) against the steady vibratory stress of intermediate, thrust, propeller and
+  stern-tube shafts (KR 5-4 202.1(1)).
+
+Beside them, the rule's no-resonance estimate Q_r = Q_emax + Q_max I/I_t (KR Ch 1 605.6(3), KR Ch 2
+305.6(4)) is computed per component and shown next to the simulated Q_peak, with whether the rule
+would have allowed it. docs/verdict.md describes every check.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from shaftcheck.errors import RulesError
+from shaftcheck.model.campbell import CampbellResult
+from shaftcheck.model.shaftline import ShaftLine, Spring
+from shaftcheck.rules import allowables as al
+from shaftcheck.rules import m68 as m68r
+from shaftcheck.rules.allowables import CheckResult, make_check
+from shaftcheck.rules.ice import (
+    FSICR,
+    UR_I3,
+    response_torque_no_resonance,
+    shortcut_applicable,
+    shortcut_speed_window,
+)
+from shaftcheck.rules.ruleset import RuleSet, load_ruleset
+from shaftcheck.scan.plan import ScanPlan
+from shaftcheck.scan.result import ScanResult
+from shaftcheck.spec.schema import Spec
+from shaftcheck.verdict import quantities as qty
+
+COMPLIANT = "compliant"
+NOT_COMPLIANT = "not compliant"
+ANALYSIS_FAILED = "analysis failed"
+EXIT_CODES = {COMPLIANT: 0, NOT_COMPLIANT: 1, ANALYSIS_FAILED: 3}
+
+MAKER_CLAUSE = "maker's data, not a class rule"
+MAKER_RULESET = "maker"
+MAKER_STATUS = "MAKER'S DATA"
+M68_SECTIONS = ("intermediate", "thrust", "propeller", "stern_tube")
+# UR M68 Table C_K used when the spec gives none and the section has one value (KR 5-4 Table 5.4.1)
+CK_TABLE_KEY = {"propeller": "propeller_shaft", "stern_tube": "stern_tube_shaft", "thrust": "thrust_collar"}
+STALL_TEXT = (
+    "If a speed drop occurs down to stand still of the main engine, it indicates that the engine may not "
+    "be sufficiently powered for the intended service task; for the loads the maximum torque occurring "
+    "during the speed drop is taken"
+)
+
+
+@dataclass
+class Evaluation:
+    """Result of :func:`evaluate`: the check records, the verdict and the no-resonance comparison."""
+
+    checks: list[dict[str, Any]]
+    verdict: dict[str, Any]
+    shortcut: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def exit_code(self) -> int:
+        return int(self.verdict["exit_code"])
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"checks": self.checks, "verdict": self.verdict, "shortcut": self.shortcut}
+
+
+# --------------------------------------------------------------------------------------------------
+# records
+
+
+def check_record(
+    result: CheckResult,
+    key: str,
+    component: str,
+    component_kind: str,
+    worst: dict[str, Any] | None,
+    class_rule: bool = True,
+    details: dict[str, Any] | None = None,
+    note: str | None = None,
+) -> dict[str, Any]:
+    """One check of the results document (docs/results-contract.md): a CheckResult plus where it is
+    worst and what it is about."""
+    notes = [n for n in (result.note, note) if n]
+    return {
+        "id": f"{component}/{key}",
+        "component": component,
+        "component_kind": component_kind,
+        "criterion": result.name,
+        "formula": result.criterion,
+        "rule_set": result.ruleset,
+        "clause": result.clause,
+        "status": result.status,
+        "demand": result.demand,
+        "capacity": result.capacity,
+        "unit": result.unit,
+        "utilisation": result.utilisation,
+        "margin": result.margin,
+        "strict": result.strict,
+        "passed": result.passed,
+        "class_rule": class_rule,
+        "worst": worst,
+        "note": " ".join(notes) if notes else None,
+        "details": details or {},
+    }
+
+
+def notice(kind: str, severity: str, message: str, clause: str | None = None, **extra: Any) -> dict[str, Any]:
+    """A notice of the verdict (severity 'error', 'warning' or 'info')."""
+    return {"kind": kind, "severity": severity, "message": message, "clause": clause, **extra}
+
+
+def components(line: ShaftLine) -> list[tuple[int, Spring]]:
+    """(spring index, part) of every checkable part: a condensed spring's parts carry the same torque."""
+    out: list[tuple[int, Spring]] = []
+    for i, s in enumerate(line.springs):
+        for part in s.parts or (s,):
+            out.append((i, part))
+    return out
+
+
+# --------------------------------------------------------------------------------------------------
+# per-component checks (each returns (key, CheckResult, which quantity's worst point))
+
+
+def shaft_ice_checks(
+    part: Spring, q_peak: float, q_amax: float, rules: RuleSet, ur_i3: RuleSet
+) -> list[tuple[str, CheckResult, str]]:
+    """Ice strength of one shaft section: UR I3 Rev.2 306 (Polar rules) or the FSICR 2017 606.4
+    safety factors (Baltic rules). ``q_peak``, ``q_amax`` [N*m]."""
+    assert part.d is not None and part.yield_strength is not None
+    if rules.name == UR_I3:
+        r = al.check_shaft_torsion_ur_i3(q_peak, part.d, part.d_i, part.yield_strength, part.alpha_t, rules)
+        return [("ur-i3-torsion", r, "peak")]
+    y = al.check_shaft_fsicr_yield(q_peak, part.d, part.d_i, part.yield_strength, rules)
+    tau_f = al.fatigue_shear_strength_ur_i3(part.yield_strength, ur_i3)
+    f = al.check_shaft_fsicr_fatigue(q_amax, part.d, part.d_i, tau_f, rules)
+    return [("fsicr-yield", y, "peak"), ("fsicr-fatigue", f, "amplitude")]
+
+
+def coupling_checks(
+    part: Spring, q_peak: float, q_amax: float, blades: int, n_ice: float, ur_i3: RuleSet
+) -> list[tuple[str, CheckResult, str]]:
+    """Elastic coupling: Q_peak < 0.8 T_Kmax and the fatigue checks whose ratings are given
+    (UR I3 Rev.2, KR Ch 2 306.5(7))."""
+    out: list[tuple[str, CheckResult, str]] = []
+    if part.T_Kmax is not None:
+        out.append(("coupling-peak", al.check_elastic_coupling_peak(q_peak, part.T_Kmax, ur_i3), "peak"))
+    ratings = (
+        ("T_Kmax1", part.T_Kmax1, "peak"),
+        ("T_KV", part.T_KV, "amplitude"),
+        ("delta_T_Kmax", part.delta_T_Kmax, "amplitude"),
+    )
+    given = [(k, w) for k, v, w in ratings if v is not None]
+    if given:
+        res = al.check_elastic_coupling_fatigue(
+            q_peak, q_amax, blades, n_ice, part.T_Kmax1, part.T_KV, part.delta_T_Kmax, ur_i3
+        )
+        out += [(f"coupling-fatigue-{k}", r, w) for (k, w), r in zip(given, res, strict=True)]
+    return out
+
+
+def cardan_peak_check(name: str, q_peak: float, t_peak: float) -> CheckResult:
+    """Cardan joint: the largest |torque| next to the joint against the maker's peak rating [N*m].
+    No class rule covers Cardan joints (research notes: rules.md §2.3): maker's data."""
+    return make_check(
+        "Cardan joint peak torque (maker's rating)",
+        abs(q_peak),
+        t_peak,
+        "N*m",
+        "max |T| of the springs at the joint <= T_peak",
+        MAKER_CLAUSE,
+        MAKER_RULESET,
+        MAKER_STATUS,
+    )
+
+
+def m68_inputs(part: Spring, m68: RuleSet) -> tuple[float, str, str | None]:
+    """(C_K, material key, note) of a shaft section for UR M68; RulesError when out of M68's scope."""
+    if part.material_kind not in ("carbon", "alloy"):
+        raise RulesError(
+            f"UR M68 gives limits for carbon and low-alloy steel, not {part.material_kind!r} "
+            "(a stainless shaft needs the class society's own limits)"
+        )
+    if part.ck is not None:
+        return float(part.ck), part.material_kind, None
+    key = CK_TABLE_KEY.get(part.section)
+    if key is None:
+        raise RulesError(
+            f"C_K is not given for this {part.section} shaft and the UR M68 table has several values for "
+            "it (give ck)"
+        )
+    ck = m68r.c_k(key, m68)
+    return ck, part.material_kind, f"C_K = {ck:g} from the UR M68 table ({key}), not given in the spec"
+
+
+def m68_speed_curve(
+    part: Spring,
+    amplitude: np.ndarray,
+    rpm: Sequence[float],
+    mcr_rpm: float,
+    ck: float,
+    material: str,
+    m68: RuleSet,
+) -> tuple[list[dict[str, Any]], list[float]]:
+    """Steady vibratory stress against tau_C(lambda) at every scanned speed.
+
+    ``amplitude[s, b]`` steady vibratory torque amplitude [N*m] (-1 where nothing ran). Returns the rows
+    (speed_rpm, lambda, beta index, tau, tau_C, utilisation) of the speeds with 0 <= lambda <= 1.05 and
+    the speeds [rpm] outside that range (UR M68 defines tau_C up to lambda = 1.05).
+    """
+    assert part.d is not None and part.uts is not None
+    sigma_b = m68r.sigma_b_for_tau(part.uts, part.section, material, m68)
+    lam_top = m68.number("tau_c_lambda_range", limit="max")
+    rows: list[dict[str, Any]] = []
+    outside: list[float] = []
+    for s, n in enumerate(rpm):
+        lam = float(n) / mcr_rpm
+        if amplitude[s].max() < 0:
+            continue
+        if lam > lam_top + 1e-12:
+            outside.append(float(n))
+            continue
+        lam = min(lam, lam_top)
+        b = int(np.argmax(amplitude[s]))
+        tau = al.nominal_shear_stress(float(amplitude[s, b]), part.d, part.d_i)
+        cap = m68r.tau_c(lam, sigma_b, ck, part.d, m68)
+        rows.append(
+            {
+                "speed_index": s,
+                "speed_rpm": float(n),
+                "lambda": lam,
+                "beta_index": b,
+                "tau": tau,
+                "tau_c": cap,
+                "utilisation": tau / cap,
+            }
+        )
+    return rows, outside
+
+
+# --------------------------------------------------------------------------------------------------
+# the no-resonance estimate
+
+
+def resonance_speeds(campbells: Sequence[CampbellResult]) -> list[float]:
+    """Distinct speeds [rad/s] of every first blade order (Z) crossing of the diagrams."""
+    return sorted({round(c.speed, 9) for cb in campbells for c in cb.select(source="blade", multiple=1)})
+
+
+def shortcut_summary(
+    spec: Spec,
+    line: ShaftLine,
+    plan: ScanPlan,
+    scan: ScanResult,
+    rules: RuleSet,
+    campbells: Sequence[CampbellResult],
+    peaks: dict[int, tuple[float, dict[str, Any]] | None],
+) -> dict[str, Any]:
+    """The rule's no-resonance estimate Q_r = Q_emax + Q_max I/I_t per component, beside the simulated
+    Q_peak, and whether the rule allows it (no first blade order resonance in the operating range or
+    in the window around the maximum operating (bollard) speed).
+
+    References
+    ----------
+    FSICR 2017, KR Ch 1 605.6(3); UR I3 Rev.2, KR Ch 2 305.6(4); Q_emax: KR Ch 1 Table 1.20, KR Ch 2
+    Table 2.17.
+    """
+    from shaftcheck.model.assemble import operating_speed_range
+
+    lo, hi = operating_speed_range(spec, line)
+    n_n = line.propeller.rated_speed
+    n_b = line.propeller.bollard_speed or hi
+    speeds = resonance_speeds(campbells)
+    window = shortcut_speed_window(n_b, n_n, rules)
+    allowed = shortcut_applicable(speeds, lo, n_b, n_n, rules)
+    betas = list(plan.betas) if line.joints else [None] * len(campbells)
+    blocking = sorted(
+        {
+            (round(c.speed, 9), c.order_label, c.mode_name, round(c.frequency_hz, 9), b)
+            for cb, b in zip(campbells, betas, strict=True)
+            for c in cb.select(source="blade", multiple=1)
+            if min(lo, window[0]) <= c.speed <= max(hi, window[1])
+        },
+        key=lambda t: (t[0], t[4] or 0.0),
+    )
+    qe = qty.q_emax_for_spec(spec, rules)
+    q_max = float(plan.cases[0].q_max)
+    f_prop = qty.speed_factor_of_body(line, line.propeller.body)
+    two_stroke_direct = (
+        spec.prime_mover.kind == "diesel"
+        and spec.prime_mover.strokes == 2
+        and spec.prime_mover.direct_drive
+        and not any(s.kind == "coupling" for _, s in components(line))
+    )
+    rows: list[dict[str, Any]] = []
+
+    def row(
+        name: str,
+        kind: str,
+        cut: qty.Edge,
+        f_c: float,
+        simulated: tuple[float, dict] | None,
+        q_vib: float | None,
+    ) -> None:
+        I, I_t = qty.inertia_split(line, cut, f_c)
+        r = response_torque_no_resonance(
+            qty.refer_torque(qe.value, 1.0, f_c), qty.refer_torque(q_max, f_prop, f_c), I, I_t, q_vib, rules
+        )
+        sim = None if simulated is None else simulated[0]
+        rows.append(
+            {
+                "component": name,
+                "component_kind": kind,
+                "I": I,
+                "I_t": I_t,
+                **r.to_dict(),
+                "Q_r": r.value,
+                "Q_peak_simulated": sim,
+                "simulated_over_shortcut": None if sim is None else sim / r.value,
+            }
+        )
+
+    for i, part in components(line):
+        s = line.springs[i]
+        q_vib = None
+        if two_stroke_direct and scan.ok.any():
+            q_vib = float(max(qty.steady_vibratory_amplitude(scan, i).max(), 0.0))
+        row(
+            part.name,
+            part.kind,
+            qty.spring_edge(line, i),
+            qty.speed_factor_of_body(line, s.a),
+            peaks.get(i),
+            q_vib,
+        )
+    for j, jt in enumerate(line.joints):
+        adj = qty.adjacent_springs(line, (jt.input_body, jt.output_body))
+        sim = max((peaks[i] for i in adj if peaks.get(i) is not None), key=lambda p: p[0], default=None)
+        row(
+            jt.name,
+            "cardan",
+            qty.joint_edge(line, j),
+            qty.speed_factor_of_body(line, jt.input_body),
+            sim,
+            None,
+        )
+    rv = rules.value("shortcut_speed_window")
+    return {
+        "applicable": bool(allowed),
+        "formula": rows[0]["formula"] if rows else "Q_emax + Q_max*I/I_t",
+        "clause": rv.clause,
+        "rule_set": rules.name,
+        "window_rpm": [window[0] / qty.RPM, window[1] / qty.RPM],
+        "operating_range_rpm": [lo / qty.RPM, hi / qty.RPM],
+        "max_operating_speed_rpm": n_b / qty.RPM,
+        "first_blade_order_resonances": [
+            {
+                "speed_rpm": sp / qty.RPM,
+                "order": lab,
+                "mode": mode,
+                "frequency_hz": f,
+                "beta0_deg": None if b is None else math.degrees(b),
+            }
+            for sp, lab, mode, f, b in blocking
+        ],
+        "q_emax": qe.to_dict(),
+        "q_max": q_max,
+        "components": rows,
+        "note": (
+            "the rule allows the estimate: no first blade order resonance in the operating range or the "
+            "window"
+            if allowed
+            else "the rule does not allow the estimate here (a first blade order resonance lies in the "
+            "operating range or the window): the time-domain Q_peak governs; Q_r is shown for comparison"
+        ),
+    }
+
+
+# --------------------------------------------------------------------------------------------------
+# evaluate
+
+
+def _stall_notices(scan: ScanResult, rules: RuleSet) -> list[dict[str, Any]]:
+    ok = scan.ok[..., None] & scan.stalled
+    n = int(ok.sum())
+    if n == 0:
+        return []
+    points = []
+    for c, s, b in sorted({(int(c), int(s), int(b)) for c, s, b, _ in np.argwhere(ok)}):
+        points.append(
+            {
+                "case": scan.plan.cases[c].case,
+                "speed_rpm": scan.plan.speeds[s].rpm,
+                "beta0_deg": math.degrees(scan.plan.betas[b]),
+                "phases": int(ok[c, s, b].sum()),
+            }
+        )
+    clause = "KR Ch 1 605.6(4)" if rules.name == FSICR else "KR Ch 2 305.6(3)"
+    cases = sorted({p["case"] for p in points})
+    speeds = sorted({round(p["speed_rpm"], 1) for p in points})
+    msg = (
+        f"PROPELLER STALLED in {n} ice sequence(s) (case(s) {', '.join(map(str, cases))}; "
+        f"speed(s) {', '.join(f'{v:g}' for v in speeds)} rpm). This is not a strength failure: the rule "
+        f"reads it as a sign that the engine may not be sufficiently powered for the intended service "
+        f'task ({clause}: "{STALL_TEXT}"). The checks use the maximum torque during the speed drop.'
+    )
+    return [notice("stall", "warning", msg, clause, points=points)]
+
+
+def _verdict(
+    checks: list[dict[str, Any]], scan: ScanResult, notices: list[dict[str, Any]], plan: ScanPlan
+) -> dict[str, Any]:
+    failed = [c for c in checks if not c["passed"]]
+    failed_class = [c for c in failed if c["class_rule"]]
+    failed_maker = [c for c in failed if not c["class_rule"]]
+    errors = [n for n in notices if n["severity"] == "error" and n["kind"] != "analysis"]
+    n_class = sum(1 for c in checks if c["class_rule"])
+    if scan.failures or not scan.ok.any():
+        status = ANALYSIS_FAILED
+        if scan.ok.any():
+            summary = (
+                f"analysis failed: {len(scan.failures)} of {scan.ok.size} grid point(s) did not complete; "
+                "the checks cover only the points that ran"
+            )
+        else:
+            summary = (
+                f"analysis failed: none of the {scan.ok.size} grid point(s) completed; nothing is checked"
+            )
+    elif failed or errors or n_class == 0:
+        status = NOT_COMPLIANT
+        parts = []
+        if failed_class:
+            parts.append(f"{len(failed_class)} class-rule check(s) failed")
+        if failed_maker:
+            parts.append(f"{len(failed_maker)} maker's-data check(s) failed (maker's data, not a class rule)")
+        if errors:
+            parts.append(f"{len(errors)} required check(s) could not be evaluated")
+        if n_class == 0:
+            parts.append("no class-rule check could be made (no component carries the data for one)")
+        summary = "not compliant: " + "; ".join(parts)
+    else:
+        status = COMPLIANT
+        summary = f"compliant: all {len(checks)} check(s) pass"
+    worst = max(checks, key=lambda c: c["utilisation"], default=None)
+    stalled = int((scan.ok[..., None] & scan.stalled).sum())
+    if plan.quick:
+        summary += " (QUICK scan: for design iteration, not for submission)"
+    return {
+        "status": status,
+        "exit_code": EXIT_CODES[status],
+        "summary": summary,
+        "checks": len(checks),
+        "passed": len(checks) - len(failed),
+        "failed": len(failed),
+        "failed_class_rule": len(failed_class),
+        "failed_makers_data": len(failed_maker),
+        "failed_ids": [c["id"] for c in failed],
+        "worst": None
+        if worst is None
+        else {"id": worst["id"], "utilisation": worst["utilisation"], "margin": worst["margin"]},
+        "analysis_failures": len(scan.failures),
+        "stalled_sequences": stalled,
+        "quick": bool(plan.quick),
+        "notices": notices,
+    }
+
+
+def evaluate(
+    spec: Spec,
+    line: ShaftLine,
+    plan: ScanPlan,
+    scan: ScanResult,
+    campbells: Sequence[CampbellResult] | None = None,
+) -> Evaluation:
+    """Every check of the line over the scan grid, the no-resonance comparison and the verdict.
+
+    Parameters
+    ----------
+    spec, line, plan, scan :
+        The validated input, its model, the scan plan and the scan result.
+    campbells :
+        Campbell diagrams of the line at the scanned inclinations (for the shortcut's resonance
+        condition); computed here when not given.
+
+    Returns
+    -------
+    Evaluation
+        ``checks`` (records of docs/results-contract.md), ``verdict`` (status 'compliant' -> exit 0,
+        'not compliant' -> 1, 'analysis failed' -> 3) and ``shortcut``.
+    """
+    rules = load_ruleset(spec.vessel.rules)
+    ur_i3 = load_ruleset(UR_I3)
+    m68 = load_ruleset(m68r.M68)
+    notices: list[dict[str, Any]] = []
+    for f in scan.failures:
+        notices.append(
+            notice(
+                "analysis",
+                "error",
+                f"grid point failed: {f['message']}",
+                None,
+                point={k: f.get(k) for k in ("case", "speed_rpm", "beta0_deg")},
+                error_kind=f.get("kind"),
+            )
+        )
+    if plan.quick:
+        notices.append(
+            notice(
+                "quick",
+                "warning",
+                "QUICK scan (--quick): coarser phases and speeds for design "
+                "iteration; the results are not for submission",
+            )
+        )
+    for n in plan.notes:
+        if not n.startswith("quick scan"):
+            notices.append(notice("plan", "info", n))
+    notices += _stall_notices(scan, rules)
+    if campbells is None:
+        campbells = default_campbells(spec, line, plan)
+
+    peaks = {i: qty.worst_of(scan, i, "peak") for i in range(len(line.springs))}
+    amps = {i: qty.worst_of(scan, i, "amplitude") for i in range(len(line.springs))}
+    shortcut = shortcut_summary(spec, line, plan, scan, rules, campbells, peaks)
+    q_r = {r["component"]: r["Q_r"] for r in shortcut["components"]}
+    checks: list[dict[str, Any]] = []
+    if not scan.ok.any():
+        return Evaluation(checks, _verdict(checks, scan, notices, plan), shortcut)
+
+    blades = line.propeller.blades
+    n_ice = qty.reference_n_ice(spec, rules, line.propeller.rated_speed)
+    baltic_note = (
+        "FSICR 2017 gives no criterion for this component; the IACS UR I3 Rev.2 criterion is applied"
+        if rules.name == FSICR
+        else None
+    )
+
+    def add(
+        results: list[tuple[str, CheckResult, str]],
+        i: int,
+        part: Spring,
+        note: str | None = None,
+        extra: dict[str, Any] | None = None,
+    ) -> None:
+        peak, amp = peaks[i], amps[i]
+        assert peak is not None and amp is not None
+        for key, r, which in results:
+            worst = peak[1] if which == "peak" else amp[1]
+            details = {
+                "Q_peak": peak[0],
+                "Q_Amax": amp[0],
+                "shortcut_Q_r": q_r.get(part.name),
+                "spring": line.springs[i].name,
+                **(extra or {}),
+            }
+            checks.append(check_record(r, key, part.name, part.kind, worst, True, details, note))
+
+    for i, part in components(line):
+        peak, amp = peaks[i], amps[i]
+        assert peak is not None and amp is not None
+        try:
+            if part.kind == "shaft":
+                if part.d is None or part.yield_strength is None:
+                    notices.append(
+                        notice(
+                            "unchecked",
+                            "warning",
+                            f"shaft {part.name!r}: no diameter or "
+                            "material given, its ice strength is not checked",
+                            component=part.name,
+                        )
+                    )
+                    continue
+                add(
+                    shaft_ice_checks(part, peak[0], amp[0], rules, ur_i3),
+                    i,
+                    part,
+                    extra={"alpha_t": part.alpha_t},
+                )
+            elif part.kind == "coupling":
+                if (
+                    part.T_Kmax is None
+                    and part.T_Kmax1 is None
+                    and part.T_KV is None
+                    and part.delta_T_Kmax is None
+                ):
+                    notices.append(
+                        notice(
+                            "unchecked",
+                            "warning",
+                            f"coupling {part.name!r}: no T_Kmax or fatigue rating given, it is not checked",
+                            component=part.name,
+                        )
+                    )
+                    continue
+                if part.T_Kmax is None:
+                    notices.append(
+                        notice(
+                            "unchecked",
+                            "warning",
+                            f"coupling {part.name!r}: no T_Kmax given, the peak-torque check is not made",
+                            component=part.name,
+                        )
+                    )
+                add(
+                    coupling_checks(part, peak[0], amp[0], blades, n_ice, ur_i3),
+                    i,
+                    part,
+                    baltic_note,
+                    {"n_ice": n_ice, "blades": blades, "T_Kmax": part.T_Kmax, "T_KN": part.T_KN},
+                )
+            elif part.kind == "clutch":
+                if part.static_friction_torque is None:
+                    notices.append(
+                        notice(
+                            "unchecked",
+                            "warning",
+                            f"clutch {part.name!r}: no static friction torque given, it is not checked",
+                            component=part.name,
+                        )
+                    )
+                    continue
+                add(
+                    [
+                        (
+                            "clutch-static-friction",
+                            al.check_clutch(peak[0], part.static_friction_torque, ur_i3),
+                            "peak",
+                        )
+                    ],
+                    i,
+                    part,
+                    baltic_note,
+                )
+        except RulesError as exc:
+            notices.append(
+                notice(
+                    "not evaluated",
+                    "error",
+                    f"{part.kind} {part.name!r}: check not evaluated: {exc}",
+                    component=part.name,
+                )
+            )
+
+    for jt in line.joints:
+        adj = qty.adjacent_springs(line, (jt.input_body, jt.output_body))
+        cand = [(peaks[i], i) for i in adj if peaks.get(i) is not None]
+        if jt.T_peak is None or not cand:
+            notices.append(
+                notice(
+                    "unchecked",
+                    "warning",
+                    f"Cardan joint {jt.name!r}: no T_peak given, its peak "
+                    "torque is not checked (maker's data)",
+                    component=jt.name,
+                )
+            )
+            continue
+        (q, worst), i = max(cand, key=lambda t: t[0][0])
+        r = cardan_peak_check(jt.name, q, jt.T_peak)
+        checks.append(
+            check_record(
+                r,
+                "cardan-peak",
+                jt.name,
+                "cardan",
+                worst,
+                False,
+                {
+                    "Q_peak": q,
+                    "spring": line.springs[i].name,
+                    "T_rated": jt.T_rated,
+                    "T_peak": jt.T_peak,
+                    "shortcut_Q_r": q_r.get(jt.name),
+                },
+                "maker's data, not a class rule: no class rule covers Cardan joints",
+            )
+        )
+
+    checks += m68_checks(line, scan, m68, notices)
+    return Evaluation(checks, _verdict(checks, scan, notices, plan), shortcut)
+
+
+def m68_checks(
+    line: ShaftLine, scan: ScanResult, m68: RuleSet, notices: list[dict[str, Any]]
+) -> list[dict[str, Any]]:
+    """UR M68 tau_C(lambda) for every shaft section in M68's scope, over the scanned speeds."""
+    out: list[dict[str, Any]] = []
+    rpm = [sp.rpm for sp in scan.plan.speeds]
+    mcr_rpm = line.propeller.rated_speed / qty.RPM
+    for i, part in components(line):
+        if part.kind != "shaft" or part.section not in M68_SECTIONS:
+            continue
+        if part.d is None or part.uts is None:
+            notices.append(
+                notice(
+                    "unchecked",
+                    "warning",
+                    f"shaft {part.name!r}: no diameter or UTS, the UR M68 vibration check is not made",
+                    component=part.name,
+                )
+            )
+            continue
+        try:
+            ck, material, ck_note = m68_inputs(part, m68)
+            amp = qty.steady_vibratory_amplitude(scan, i)
+            rows, outside = m68_speed_curve(part, amp, rpm, mcr_rpm, ck, material, m68)
+        except RulesError as exc:
+            notices.append(
+                notice(
+                    "out of scope",
+                    "warning",
+                    f"shaft {part.name!r}: UR M68 check not made: {exc}",
+                    component=part.name,
+                )
+            )
+            continue
+        if not rows:
+            continue
+        w = max(rows, key=lambda r: r["utilisation"])
+        sigma_b = m68r.sigma_b_for_tau(part.uts, part.section, material, m68)
+        r = m68r.check_tv_continuous(w["tau"], w["lambda"], sigma_b, ck, part.d, m68)
+        notes = [ck_note] if ck_note else []
+        if outside:
+            notes.append(
+                "speeds above 1.05 x MCR are outside UR M68 and not checked: "
+                + ", ".join(f"{v:.1f}" for v in outside)
+                + " rpm"
+            )
+        point = qty.grid_point(scan, None, w["speed_index"], w["beta_index"], None)
+        details = {
+            "C_K": ck,
+            "C_D": m68r.c_d(part.d, m68),
+            "sigma_B": sigma_b,
+            "section": part.section,
+            "spring": line.springs[i].name,
+            "per_speed": [
+                {k: v for k, v in row.items() if k not in ("speed_index", "beta_index")}
+                | {"beta0_deg": math.degrees(scan.plan.betas[row["beta_index"]])}
+                for row in rows
+            ],
+        }
+        out.append(
+            check_record(
+                r, "m68-tau-c", part.name, "shaft", point, True, details, " ".join(notes) if notes else None
+            )
+        )
+    return out
+
+
+def default_campbells(spec: Spec, line: ShaftLine, plan: ScanPlan) -> list[CampbellResult]:
+    """Campbell diagrams at every scanned inclination over 0 .. 1.25 x the highest operating speed."""
+    from shaftcheck.model.assemble import operating_speed_range
+    from shaftcheck.model.campbell import campbell
+    from shaftcheck.model.modes import modal_analysis
+
+    op = operating_speed_range(spec, line)
+    top = max(op[1], line.propeller.rated_speed, line.propeller.bollard_speed or 0.0)
+    out = []
+    for b in plan.betas:
+        beta = b if line.joints else None
+        out.append(
+            campbell(line, (0.0, 1.25 * top), beta=beta, operating_range=op, modal=modal_analysis(line, beta))
+        )
+    return out

@@ -1,0 +1,101 @@
+"""JUnit XML of the checks: one test case per check (classname = component, name = criterion).
+
+CI systems read it to show which acceptance criterion failed. A failure carries demand, capacity and the
+clause in its message; failed grid points of the analysis are errors of a test case 'analysis'. The
+file is deterministic: same document, same bytes (no time stamps, fixed order).
+"""
+
+from __future__ import annotations
+
+import os
+import xml.etree.ElementTree as ET
+from typing import Any
+
+from shaftcheck.atomic import write_bytes
+from shaftcheck.verdict.text import check_message, format_point
+
+
+def junit_xml(doc: dict[str, Any]) -> bytes:
+    """The JUnit XML (UTF-8 bytes) of a results document."""
+    checks = doc.get("checks", [])
+    verdict = doc.get("verdict", {})
+    failures = doc.get("scan", {}).get("failures", [])
+    vessel = doc.get("vessel", {})
+    n_fail = sum(1 for c in checks if not c["passed"])
+    n_err = len(failures)
+    tests = len(checks) + (1 if failures else 0)
+    name = f"shaftcheck {vessel.get('name', '')} ({vessel.get('rule_set', vessel.get('rules', ''))})".strip()
+    root = ET.Element(
+        "testsuites",
+        {
+            "name": "shaftcheck",
+            "tests": str(tests),
+            "failures": str(n_fail),
+            "errors": str(n_err),
+            "time": "0",
+        },
+    )
+    suite = ET.SubElement(
+        root,
+        "testsuite",
+        {
+            "name": name,
+            "tests": str(tests),
+            "failures": str(n_fail),
+            "errors": str(n_err),
+            "skipped": "0",
+            "time": "0",
+        },
+    )
+    props = ET.SubElement(suite, "properties")
+    for key, value in (
+        ("verdict", verdict.get("status")),
+        ("exit_code", verdict.get("exit_code")),
+        ("input_sha256", doc.get("input", {}).get("sha256")),
+        ("software_version", doc.get("software", {}).get("version")),
+        ("quick", verdict.get("quick")),
+    ):
+        ET.SubElement(props, "property", {"name": key, "value": "" if value is None else str(value)})
+    for c in checks:
+        case = ET.SubElement(
+            suite, "testcase", {"classname": c["component"], "name": c["criterion"], "time": "0"}
+        )
+        text = check_message(c)
+        if not c["passed"]:
+            fail = ET.SubElement(
+                case,
+                "failure",
+                {
+                    "message": text,
+                    "type": "not compliant" if c["class_rule"] else "maker's data, not a class rule",
+                },
+            )
+            fail.text = (
+                f"id: {c['id']}\nformula: {c.get('formula')}\nstatus: {c['status']}\n"
+                f"worst grid point: {format_point(c.get('worst'))}\nnote: {c.get('note') or '-'}"
+            )
+        else:
+            out = ET.SubElement(case, "system-out")
+            out.text = text
+    if failures:
+        case = ET.SubElement(
+            suite, "testcase", {"classname": "analysis", "name": "every grid point completes", "time": "0"}
+        )
+        for f in failures:
+            err = ET.SubElement(
+                case,
+                "error",
+                {"message": str(f.get("message", "")), "type": str(f.get("kind", "analysis failed"))},
+            )
+            err.text = f"case {f.get('case')}, {f.get('speed_rpm')} rpm, beta0 {f.get('beta0_deg')} deg"
+    notices = [n for n in verdict.get("notices", []) if n.get("severity") in ("error", "warning")]
+    if notices:
+        out = ET.SubElement(suite, "system-out")
+        out.text = "\n".join(f"{n['severity']}: {n['message']}" for n in notices)
+    ET.indent(root)
+    return ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n"
+
+
+def write_junit(doc: dict[str, Any], path: str | os.PathLike[str]) -> None:
+    """Write :func:`junit_xml` of ``doc`` to ``path`` atomically."""
+    write_bytes(path, junit_xml(doc))

@@ -1,0 +1,431 @@
+"""The results document ``results.json`` (schema "shaftcheck.results/1", docs/results-contract.md).
+
+``build_results`` gathers, once, every number and curve the dossier, the JUnit file and ``shaftcheck
+diff`` need: software and input identity, the vessel, the model, modes and Campbell diagram, the rule
+loads, the excitation curves, the scan reduced to JSON-friendly lists, the post-analyses, the checks and
+the verdict. SI units throughout, except fields whose name says otherwise (``_rpm``, ``_deg``,
+``_hz``). No NaN or infinity anywhere: a failed grid point is listed in ``scan.failures`` and its slots
+are null.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import hashlib
+import json
+import math
+import os
+import platform
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from shaftcheck._version import __version__
+from shaftcheck.atomic import write_text
+from shaftcheck.errors import ShaftcheckError
+from shaftcheck.model.campbell import CampbellResult
+from shaftcheck.model.modes import ModalResult, body_speed_factors
+from shaftcheck.model.shaftline import ShaftLine
+from shaftcheck.scan.plan import ScanPlan
+from shaftcheck.scan.result import ScanResult
+from shaftcheck.spec.schema import Spec
+from shaftcheck.verdict import quantities as qty
+from shaftcheck.verdict.checks import evaluate
+
+SCHEMA = "shaftcheck.results/1"
+ANGLE_STEP_DEG = 0.5  # excitation curves: propeller angle grid
+SPECTRUM_MAX_ORDER_PER_BLADE = 10  # order spectrum kept up to 10 Z
+SUMMARY_TABLE_STEP = 2.0 * math.pi / 7200.0  # 0.05 deg: puts every pulse edge on a grid point
+
+
+class ResultsError(ShaftcheckError):
+    """A results document cannot be read or is not a shaftcheck results document."""
+
+
+# --------------------------------------------------------------------------------------------------
+# JSON hygiene
+
+
+def plain(obj: Any, path: str = "") -> Any:
+    """``obj`` as plain JSON data (dict/list/str/int/float/bool/None); ValueError naming the place of
+    any NaN or infinity (results.json never holds one)."""
+    if isinstance(obj, dict):
+        return {str(k): plain(v, f"{path}.{k}") for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [plain(v, f"{path}[{i}]") for i, v in enumerate(obj)]
+    if isinstance(obj, np.ndarray):
+        return plain(obj.tolist(), path)
+    if isinstance(obj, bool | np.bool_):
+        return bool(obj)
+    if isinstance(obj, int | np.integer):
+        return int(obj)
+    if isinstance(obj, float | np.floating):
+        v = float(obj)
+        if not math.isfinite(v):
+            raise ValueError(f"non-finite number {v!r} at {path or '<root>'} of the results document")
+        return v
+    if obj is None or isinstance(obj, str):
+        return obj
+    if isinstance(obj, Path):
+        return str(obj)
+    raise TypeError(f"cannot write {type(obj).__name__} at {path or '<root>'} to the results document")
+
+
+def _masked(values: np.ndarray, ok: np.ndarray) -> list:
+    """Nested lists of ``values`` [C, S, B] with null where ``ok`` is False."""
+
+    def mask(v: Any, o: Any) -> Any:
+        if isinstance(o, list):
+            return [mask(a, b) for a, b in zip(v, o, strict=True)]
+        return v if o else None
+
+    return mask(values.tolist(), ok.tolist())
+
+
+# --------------------------------------------------------------------------------------------------
+# sections
+
+
+def software_section() -> dict[str, Any]:
+    """Name and versions of shaftcheck, its solver and the numerical libraries, and the machine."""
+    import numba
+    import scipy
+
+    from shaftcheck.solver.run import SOLVER_VERSION
+
+    return {
+        "name": "shaftcheck",
+        "version": __version__,
+        "solver_version": SOLVER_VERSION,
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "numba": numba.__version__,
+        "platform": platform.platform(),
+        "machine": platform.machine(),
+    }
+
+
+def input_section(spec: Spec, source_text: str | None = None) -> dict[str, Any]:
+    """File name, SHA-256 of the raw file, the raw YAML text and the canonical JSON of the spec.
+
+    The raw text is ``source_text`` when given, else read back from ``spec.source_file`` and kept only
+    if its SHA-256 still equals ``spec.source_sha256`` (the file may have changed since it was loaded).
+    """
+    notes: list[str] = []
+    text = source_text
+    if text is None and spec.source_file and os.path.isfile(spec.source_file):
+        data = Path(spec.source_file).read_bytes()
+        if hashlib.sha256(data).hexdigest() == spec.source_sha256:
+            text = data.decode("utf-8-sig")
+        else:
+            notes.append("the input file changed after it was loaded: its text is not echoed")
+    return {
+        "file": os.path.basename(spec.source_file) if spec.source_file else None,
+        "path": spec.source_file,
+        "sha256": spec.source_sha256,
+        "text": text,
+        "canonical_json": spec.canonical_json(),
+        "canonical_sha256": spec.digest(),
+        "warnings": [w.to_dict() for w in spec.warnings],
+        "notes": notes,
+    }
+
+
+def vessel_section(spec: Spec) -> dict[str, Any]:
+    """The vessel record, the rule set (document, edition, file hash) and the design ice thickness."""
+    from shaftcheck.excitation import h_ice_for_spec
+    from shaftcheck.rules import load_ruleset
+
+    rs = load_ruleset(spec.vessel.rules)
+    v = spec.vessel.model_dump(mode="json", by_alias=True)
+    if v.get("date") is None:
+        v["date"] = _dt.date.today().isoformat()
+    return {
+        **v,
+        "rule_set": rs.name,
+        "rule_document": rs.document,
+        "rule_edition": rs.edition,
+        "rule_title": rs.title,
+        "rules_sha256": rs.digest(),
+        "H_ice": h_ice_for_spec(spec, rs),
+    }
+
+
+def model_section(line: ShaftLine) -> dict[str, Any]:
+    """Bodies, springs (with their rule data), joints, prime mover and propeller of the model, and the
+    mean speed of every body per unit prime-mover speed."""
+    d = line.to_dict()
+    d["speed_factors"] = body_speed_factors(line).tolist()
+    d["propeller_body"] = line.propeller.body
+    d["prime_mover_body"] = line.prime_mover.body
+    return d
+
+
+def modal_results(line: ShaftLine, betas: Sequence[float]) -> list[ModalResult]:
+    """Linearised modal analysis at every scanned inclination (one with the design values when the line
+    has no joint)."""
+    from shaftcheck.model.modes import modal_analysis
+
+    if not line.joints:
+        return [modal_analysis(line, None)]
+    return [modal_analysis(line, b) for b in betas]
+
+
+def campbell_results(
+    spec: Spec, line: ShaftLine, modes: Sequence[ModalResult], betas: Sequence[float]
+) -> list[CampbellResult]:
+    """Campbell diagram over 0 .. 1.25 x the highest operating speed at every scanned inclination."""
+    from shaftcheck.model.assemble import operating_speed_range
+    from shaftcheck.model.campbell import campbell
+
+    op = operating_speed_range(spec, line)
+    top = max(op[1], line.propeller.rated_speed, line.propeller.bollard_speed or 0.0)
+    bs: Sequence[float | None] = list(betas) if line.joints else [None]
+    return [
+        campbell(line, (0.0, 1.25 * top), beta=b, operating_range=op, modal=m)
+        for b, m in zip(bs, modes, strict=True)
+    ]
+
+
+def _milling(plan: ScanPlan, c: int):  # -> MillingParameters
+    from shaftcheck.excitation.milling import MillingParameters
+
+    m = dict(plan.cases[c].milling)
+    m["notes"] = tuple(m.get("notes", ()))
+    return MillingParameters(**m)
+
+
+def rule_loads_section(spec: Spec, plan: ScanPlan, shortcut: dict[str, Any]) -> dict[str, Any]:
+    """Q_max with its derivation, per case the milling parameters and sequence summary, Q_emax, the
+    no-resonance estimate and the blade force F_b used by the bending model."""
+    from shaftcheck import excitation as exc
+    from shaftcheck.errors import RulesError
+
+    q = exc.q_max_for_spec(spec)
+    cases = []
+    for c, cp in enumerate(plan.cases):
+        params = _milling(plan, c)
+        tables = exc.ice_tables(cp.case, params, cp.q_max, None, dphi=SUMMARY_TABLE_STEP)
+        cases.append({"case": cp.case, "milling": params.to_dict(), "summary": tables.summary()})
+    try:
+        fb: dict[str, Any] | None = exc.blade_force_for_spec(spec).to_dict()
+        fb_note = None
+    except RulesError as err:
+        fb, fb_note = None, str(err)
+    return {
+        "q_max": q.to_dict(),
+        "q_max_lines": q.describe(),
+        "cases": cases,
+        "q_emax": shortcut.get("q_emax"),
+        "shortcut": shortcut,
+        "F_b": fb,
+        "F_b_note": fb_note,
+        "bending": dict(plan.bending),
+    }
+
+
+def excitation_curves_section(plan: ScanPlan, blades: int) -> list[dict[str, Any]]:
+    """Per case: the total ice torque [N*m] on a 0.5 deg propeller-angle grid over the sequence, and
+    its order spectrum up to 10 Z."""
+    from shaftcheck.excitation.milling import excitation_order_spectrum, ice_torque
+
+    out = []
+    for c, cp in enumerate(plan.cases):
+        params = _milling(plan, c)
+        n = math.ceil(params.n_q * 360.0 / ANGLE_STEP_DEG - 1e-9)
+        angle = np.arange(n + 1) * ANGLE_STEP_DEG
+        torque = ice_torque(np.radians(angle), params, cp.q_max)
+        spec_o = excitation_order_spectrum(params, cp.q_max)
+        keep = spec_o.orders <= SPECTRUM_MAX_ORDER_PER_BLADE * blades + 1e-9
+        out.append(
+            {
+                "case": cp.case,
+                "angle_deg": angle.tolist(),
+                "torque": torque.tolist(),
+                "order_spectrum": {
+                    "orders": spec_o.orders[keep].tolist(),
+                    "amplitude": spec_o.amplitude[keep].tolist(),
+                    "window_revolutions": spec_o.window_revolutions,
+                    "samples_per_revolution": spec_o.samples_per_revolution,
+                },
+            }
+        )
+    return out
+
+
+def scan_section(scan: ScanResult) -> dict[str, Any]:
+    """The scan reduced for the dossier and the checks: envelopes over phases per [case][speed][beta],
+    dangerous phases, the phase curves at each spring's worst speed, the steady vibratory amplitude,
+    beta envelopes of dynamic joints, speed drops, stall flags, failures and run statistics."""
+    plan = scan.plan
+    ok = scan.ok
+    peak = scan.peak_abs()
+    amp = scan.amplitude()
+    phases = np.asarray(plan.phases_deg, dtype=float)
+    springs = []
+    for n, name in enumerate(scan.spring_names):
+        pk = peak[..., n]
+        w = qty.worst_of(scan, n, "peak")
+        wa = qty.worst_of(scan, n, "amplitude")
+        curves = None
+        if w is not None:
+            s_w = scan.worst(n)["speed_index"]
+            curves = [
+                [pk[c, s_w, b].tolist() if ok[c, s_w, b] else None for b in range(len(plan.betas))]
+                for c in range(len(plan.cases))
+            ]
+        vib = qty.steady_vibratory_amplitude(scan, n)
+        mean = 0.5 * (scan.vib_max[..., n] + scan.vib_min[..., n])
+        springs.append(
+            {
+                "name": name,
+                "peak": _masked(pk.max(axis=3), ok),
+                "amplitude": _masked(amp[..., n].max(axis=3), ok),
+                "dangerous_phase_deg": _masked(phases[np.argmax(pk, axis=3)], ok),
+                "worst": None if w is None else {"value": w[0], **w[1]},
+                "worst_amplitude": None if wa is None else {"value": wa[0], **wa[1]},
+                "phase_curves_speed_index": None if w is None else scan.worst(n)["speed_index"],
+                "phase_curves": curves,
+                "steady_amplitude": [[None if v < 0 else float(v) for v in row] for row in vib],
+                "steady_mean": _masked(mean, ok),
+            }
+        )
+    joints = []
+    for j in scan.dynamic_joints:
+        joints.append(
+            {
+                "name": scan.joint_names[j],
+                "beta_max_deg": _masked(np.degrees(scan.beta_max[..., j].max(axis=3)), ok),
+                "beta_min_deg": _masked(np.degrees(scan.beta_min[..., j].min(axis=3)), ok),
+            }
+        )
+    stalled_any = scan.stalled.any(axis=3)
+    return {
+        "grid": {
+            "cases": scan.cases,
+            "rpm": scan.rpm.tolist(),
+            "kinds": [s.kind for s in plan.speeds],
+            "labels": [s.label for s in plan.speeds],
+            "betas_deg": scan.betas_deg.tolist(),
+            "phases_deg": list(plan.phases_deg),
+        },
+        "units_ok": ok.tolist(),
+        "springs": springs,
+        "joints": joints,
+        "prop_speed_min_rpm": _masked(scan.prop_speed_min.min(axis=3) / qty.RPM, ok),
+        "motor_speed_min_rpm": _masked(scan.motor_speed_min.min(axis=3) / qty.RPM, ok),
+        "motor_torque_max": _masked(scan.motor_torque_max.max(axis=3), ok),
+        "stalled": _masked(stalled_any, ok),
+        "stalled_phases": _masked(scan.stalled.sum(axis=3), ok),
+        "dt": _masked(scan.dt, ok),
+        "periodicity": _masked(scan.periodicity, ok),
+        "newton_per_step": _masked(scan.newton_per_step, ok),
+        "coupling_iterations_max": _masked(scan.coupling_max, ok),
+        "steps": _masked(scan.steps, ok),
+        "seconds": scan.seconds.tolist(),
+        "failures": list(scan.failures),
+        "run": dict(scan.meta.get("run", {})),
+        "meta": {k: v for k, v in scan.meta.items() if k != "run"},
+        "settings": dict(plan.settings),
+        "f_max_hz": plan.f_max,
+        "quick": bool(plan.quick),
+        "notes": list(plan.notes),
+    }
+
+
+# --------------------------------------------------------------------------------------------------
+# the document
+
+
+def build_results(
+    spec: Spec,
+    line: ShaftLine,
+    plan: ScanPlan,
+    scan: ScanResult,
+    post: dict[str, Any] | None = None,
+    source_text: str | None = None,
+) -> dict[str, Any]:
+    """The results document of a run (docs/results-contract.md, schema "shaftcheck.results/1").
+
+    Parameters
+    ----------
+    spec, line, plan, scan :
+        Validated input, model, scan plan and scan result.
+    post :
+        ``shaftcheck.pipeline.post_analyses`` output, passed through (key left out when None).
+    source_text :
+        The raw YAML text (default: read back from ``spec.source_file`` when its hash still matches).
+
+    Returns
+    -------
+    dict
+        Plain JSON data; ValueError if any number is not finite.
+    """
+    modes = modal_results(line, plan.betas)
+    campbells = campbell_results(spec, line, modes, plan.betas)
+    ev = evaluate(spec, line, plan, scan, campbells)
+    from shaftcheck.model.assemble import operating_speed_range
+    from shaftcheck.model.campbell import campbell
+
+    op = operating_speed_range(spec, line)
+    top = max(op[1], line.propeller.rated_speed, line.propeller.bollard_speed or 0.0)
+    design = campbell(line, (0.0, 1.25 * top), operating_range=op)
+    doc: dict[str, Any] = {
+        "schema": SCHEMA,
+        "software": software_section(),
+        "input": input_section(spec, source_text),
+        "vessel": vessel_section(spec),
+        "model": model_section(line),
+        "modes": [
+            {"beta0_deg": math.degrees(b) if line.joints else None, **m.to_dict()}
+            for b, m in zip(plan.betas if line.joints else [0.0], modes, strict=True)
+        ],
+        "campbell": {
+            **design.to_dict(),
+            "first_blade_order_resonances": [
+                c.to_dict()
+                for c in design.first_blade_order_resonances(line.propeller.bollard_speed or op[1])
+            ],
+        },
+        "rule_loads": rule_loads_section(spec, plan, ev.shortcut),
+        "excitation_curves": excitation_curves_section(plan, line.propeller.blades),
+        "scan": scan_section(scan),
+    }
+    if post is not None:
+        doc["post"] = post
+    doc["checks"] = ev.checks
+    doc["verdict"] = ev.verdict
+    return plain(doc)
+
+
+def save_results(doc: dict[str, Any], path: str | os.PathLike[str]) -> None:
+    """Write ``doc`` atomically as compact JSON (UTF-8, no NaN)."""
+    if doc.get("schema") != SCHEMA:
+        raise ResultsError(f"not a results document (schema {doc.get('schema')!r}, expected {SCHEMA!r})")
+    write_text(path, json.dumps(doc, allow_nan=False, ensure_ascii=False, separators=(",", ":")))
+
+
+def load_results(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """Read a results document; ResultsError when it cannot be read, is not JSON or is not
+    ``"shaftcheck.results/1"``."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ResultsError(f"{p}: no such file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ResultsError(f"{p}: cannot read the file: {exc}") from None
+    try:
+        doc = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ResultsError(f"{p}:{exc.lineno}:{exc.colno}: not valid JSON: {exc.msg}") from None
+    if not isinstance(doc, dict) or doc.get("schema") != SCHEMA:
+        got = doc.get("schema") if isinstance(doc, dict) else type(doc).__name__
+        raise ResultsError(f"{p}: not a shaftcheck results document (schema {got!r}, expected {SCHEMA!r})")
+    for key in ("checks", "verdict"):
+        if key not in doc:
+            raise ResultsError(f"{p}: results document without {key!r}")
+    return doc

@@ -1,0 +1,246 @@
+"""``shaftcheck run`` and ``shaftcheck diff`` end to end on small real scans of the main example.
+
+The spec is examples/polar_tug.yaml with a reduced analysis grid (case 1, beta0 5 deg, 600-750 rpm,
+phases every 30 deg, 5 settling revolutions): three grid points, run serially in a few seconds. The
+exit codes are DESIGN §1: 0 compliant, 1 not compliant, 2 bad input, 3 analysis failed.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import jsonschema
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from shaftcheck.cli import app, run_cmds
+from shaftcheck.resources import examples_dir
+
+SCHEMA = json.loads((Path(__file__).resolve().parent.parent / "docs" / "results.schema.json").read_text())
+ANALYSIS = {
+    "cases": [1],
+    "inclinations": ["5 deg"],
+    "speeds": {"from": "600 rpm", "to": "750 rpm", "step": "150 rpm"},
+    "phase_step": "30 deg",
+    "settle_revolutions": 5,
+}
+BASE = yaml.safe_load((examples_dir() / "polar_tug.yaml").read_text(encoding="utf-8"))
+
+
+def spec_file(tmp_path: Path, name: str = "vessel.yaml", edit=None) -> Path:
+    d = copy.deepcopy(BASE)
+    d["analysis"] = copy.deepcopy(ANALYSIS)
+    if edit is not None:
+        edit(d)
+    p = tmp_path / name
+    p.write_text(yaml.safe_dump(d, sort_keys=False), encoding="utf-8")
+    return p
+
+
+def element(d: dict, name: str) -> dict:
+    for it in d["line"]:
+        (el,) = it.values()
+        if el["name"] == name:
+            return el
+    raise KeyError(name)
+
+
+def run(*args: str | Path):
+    return CliRunner().invoke(app, [str(a) for a in args])
+
+
+@pytest.fixture(scope="module")
+def compliant(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("ok")
+    out = tmp / "out"
+    r = run("run", spec_file(tmp), "--out", out, "--executor", "serial", "--format", "json,junit", "--json")
+    return r, out
+
+
+@pytest.fixture(scope="module")
+def small_coupling(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("coupling")
+    out = tmp / "out"
+
+    def edit(d: dict) -> None:
+        element(d, "elastic coupling")["T_Kmax"] = "40 kN*m"
+
+    r = run(
+        "run",
+        spec_file(tmp, edit=edit),
+        "--out",
+        out,
+        "--executor",
+        "serial",
+        "--format",
+        "json,junit",
+        "--no-cache",
+    )
+    return r, out
+
+
+def test_compliant_run_exit_0_files_and_schema(compliant):
+    r, out = compliant
+    assert r.exit_code == 0, r.output
+    summary = json.loads(r.stdout)
+    assert summary["ok"] is True and summary["verdict"] == "compliant" and summary["exit_code"] == 0
+    assert summary["input_sha256"] and len(summary["checks"]) == 10
+    doc = json.loads((out / "results.json").read_text(encoding="utf-8"))
+    jsonschema.Draft202012Validator(SCHEMA).validate(doc)
+    assert doc["verdict"]["status"] == "compliant" and doc["verdict"]["quick"] is False
+    assert doc["input"]["text"].startswith("schema: 1") and "post" in doc
+    assert doc["scan"]["run"]["executor"] == "serial"
+    # the worst point of every torque check is a real grid point of the scan
+    rpm = doc["scan"]["grid"]["rpm"]
+    for c in doc["checks"]:
+        assert c["worst"]["speed_rpm"] in rpm
+    # the recomputed worst-case history reproduces the scan peak (same code, same state)
+    assert doc["post"]["convergence"]["history_vs_scan_max_relative"] < 1e-9
+    # default cache under --out
+    assert (out / ".cache").is_dir()
+    root = ET.parse(out / "junit.xml").getroot()
+    assert root.get("tests") == "10" and root.get("failures") == "0"
+    names = {(c.get("classname"), c.get("name")) for c in root.iter("testcase")}
+    assert ("propeller shaft", "shaft shear stress for Q_peak (yield)") in names
+    assert summary["dossier_note"] is None  # no pdf/html requested
+
+
+def test_small_coupling_rating_exit_1(small_coupling):
+    r, out = small_coupling
+    assert r.exit_code == 1, r.output
+    doc = json.loads((out / "results.json").read_text(encoding="utf-8"))
+    failed = [c for c in doc["checks"] if not c["passed"]]
+    assert [c["id"] for c in failed] == ["elastic coupling/coupling-peak"]
+    assert failed[0]["capacity"] == pytest.approx(32e3) and failed[0]["clause"] == "KR Ch 2 306.5(7)"
+    # human output: the table row and the verdict line
+    assert "FAIL" in r.stdout and "KR Ch 2 306.5(7)" in r.stdout and "NOT COMPLIANT (exit 1)" in r.stdout
+    assert not (out / ".cache").exists()  # --no-cache
+    root = ET.parse(out / "junit.xml").getroot()
+    (fail,) = list(root.iter("failure"))
+    assert "32 kN*m" in fail.get("message") and "KR Ch 2 306.5(7)" in fail.get("message")
+
+
+def test_diff_reports_the_flip(compliant, small_coupling, tmp_path):
+    old, new = compliant[1] / "results.json", small_coupling[1] / "results.json"
+    r = run("diff", old, new, "--json")
+    assert r.exit_code == 1, r.output
+    d = json.loads(r.stdout)
+    assert [f["id"] for f in d["flips"]] == ["elastic coupling/coupling-peak"]
+    assert d["flips"][0]["direction"] == "pass->fail" and d["input"]["changed"] is True
+    r = run("diff", new, old)
+    assert r.exit_code == 0 and "fail->pass" in r.stdout
+    (tmp_path / "x.json").write_text("{not json")
+    r = run("diff", old, tmp_path / "x.json", "--json")
+    assert r.exit_code == 2 and "not valid JSON" in json.loads(r.stdout)["error"]
+
+
+def test_bad_input_exit_2(tmp_path):
+    def typo(d: dict) -> None:
+        element(d, "propeller shaft")["diameter"] = "150 mm"
+
+    r = run("run", spec_file(tmp_path, edit=typo), "--out", tmp_path / "o", "--json")
+    assert r.exit_code == 2
+    errors = json.loads(r.stdout)["errors"]
+    assert any("diameter" in e["path"] for e in errors) and all(e["line"] > 0 for e in errors)
+    r = run("run", tmp_path / "missing.yaml", "--out", tmp_path / "o")
+    assert r.exit_code == 2 and "no such file" in r.output and "Traceback" not in r.output
+    r = run("run", spec_file(tmp_path), "--format", "pdf,docx", "--json")
+    assert r.exit_code == 2 and "--format" in json.loads(r.stdout)["error"]
+    r = run("run", spec_file(tmp_path), "--workers", "0", "--json")
+    assert r.exit_code == 2
+
+
+def test_analysis_failed_exit_3(tmp_path):
+    # a tilt support of 2 kN*m/rad cannot hold the ice bending moment: beta leaves (0, 45) deg and every
+    # grid point fails with an inclination-range error (a physical failure, not a forced one)
+    def soft(d: dict) -> None:
+        incl = element(d, "UJ2")["inclination"]
+        incl["k_beta"] = "2 kN*m/rad"
+        incl["c_beta"] = "10 N*m*s/rad"
+        d["analysis"]["phase_step"] = "90 deg"
+
+    out = tmp_path / "out"
+    r = run(
+        "run",
+        spec_file(tmp_path, edit=soft),
+        "--out",
+        out,
+        "--executor",
+        "serial",
+        "--format",
+        "json,junit",
+        "--json",
+        "--no-cache",
+    )
+    assert r.exit_code == 3, r.output
+    s = json.loads(r.stdout)
+    assert s["verdict"] == "analysis failed" and s["exit_code"] == 3
+    doc = json.loads((out / "results.json").read_text())
+    jsonschema.Draft202012Validator(SCHEMA).validate(doc)
+    grid = doc["scan"]["grid"]
+    n_units = len(grid["cases"]) * len(grid["rpm"]) * len(grid["betas_deg"])
+    assert len(doc["scan"]["failures"]) == n_units and "post" not in doc
+    assert all(f["kind"] == "InclinationRangeError" for f in doc["scan"]["failures"])
+    root = ET.parse(out / "junit.xml").getroot()
+    assert root.get("errors") == str(n_units) and root.get("tests") == "1"
+
+
+def test_quick_run_says_so(tmp_path):
+    out = tmp_path / "out"
+    r = run(
+        "run",
+        spec_file(tmp_path),
+        "--out",
+        out,
+        "--executor",
+        "serial",
+        "--quick",
+        "--format",
+        "json",
+        "--quiet",
+        "--json",
+    )
+    assert r.exit_code == 0, r.output
+    doc = json.loads((out / "results.json").read_text())
+    assert doc["verdict"]["quick"] is True and doc["scan"]["quick"] is True
+    assert doc["scan"]["grid"]["phases_deg"][1] == 10.0  # quick: phases every 10 deg
+    assert "not for submission" in doc["verdict"]["summary"]
+    assert any(n["kind"] == "quick" for n in doc["verdict"]["notices"])
+    assert not (out / "junit.xml").exists()
+
+
+def test_dossier_rendering_is_optional(tmp_path, monkeypatch):
+    import shaftcheck.report as report
+
+    doc = {"verdict": {}}
+    monkeypatch.delattr(report, "render", raising=False)
+    written, note = run_cmds._render_dossier(doc, tmp_path, ["json", "html"])
+    assert written == [] and "no report renderer" in note
+    calls = []
+
+    def fake_render(d, out_dir, formats):
+        calls.append((d, out_dir, formats))
+        return [out_dir / "report.html"]
+
+    monkeypatch.setattr(report, "render", fake_render, raising=False)
+    written, note = run_cmds._render_dossier(doc, tmp_path, ["pdf", "json", "html"])
+    assert (
+        calls == [(doc, tmp_path, ["pdf", "html"])]
+        and written == [str(tmp_path / "report.html")]
+        and note is None
+    )
+    assert run_cmds._render_dossier(doc, tmp_path, ["json", "junit"]) == ([], None)
+    # shaftcheck.report.render returns {format: path}
+    monkeypatch.setattr(report, "render", lambda d, o, f: {"html": o / "report.html"}, raising=False)
+    assert run_cmds._render_dossier(doc, tmp_path, ["html"]) == ([str(tmp_path / "report.html")], None)
+
+    def broken(d, o, f):
+        raise RuntimeError("no fonts")
+
+    monkeypatch.setattr(report, "render", broken, raising=False)
+    written, note = run_cmds._render_dossier(doc, tmp_path, ["pdf"])
+    assert written == [] and "RuntimeError: no fonts" in note

@@ -1,0 +1,444 @@
+"""The verdict on synthetic scan results: every check against a hand computation, the worst grid point,
+stall and failure handling, the no-resonance estimate, JUnit, the results schema and diff.
+
+The scans here are built from hand-made envelopes (no solver run), so every expected number is a closed
+form of the envelope values and the rule formulas of rules.md §2 (UR I3 Rev.2 306 / FSICR 2017 606.4) and
+§3 (UR M68), evaluated by hand in the comments.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import jsonschema
+import numpy as np
+import pytest
+import yaml
+
+from shaftcheck.model import build_model
+from shaftcheck.pipeline import make_plan
+from shaftcheck.resources import examples_dir
+from shaftcheck.scan.result import ScanResult
+from shaftcheck.scan.unit import UnitResult
+from shaftcheck.spec import load_spec_text
+from shaftcheck.verdict import (
+    ResultsError,
+    build_results,
+    diff_results,
+    evaluate,
+    junit_xml,
+    load_results,
+    save_results,
+)
+from shaftcheck.verdict.results import plain
+
+SCHEMA_FILE = Path(__file__).resolve().parent.parent / "docs" / "results.schema.json"
+SMALL_ANALYSIS = {
+    "cases": [1, 2],
+    "inclinations": ["5 deg"],
+    "speeds": {"from": "600 rpm", "to": "750 rpm", "step": "150 rpm"},
+    "phase_step": "60 deg",
+    "settle_revolutions": 5,
+}
+WORST = (1, 1, 0, 3)  # (case index, speed index, beta index, phase index) of the synthetic maxima
+
+
+def example(name: str) -> dict:
+    return yaml.safe_load((examples_dir() / name).read_text(encoding="utf-8"))
+
+
+def model_of(d: dict, analysis: dict | None = None):
+    d = copy.deepcopy(d)
+    d["analysis"] = dict(analysis or SMALL_ANALYSIS)
+    text = yaml.safe_dump(d, sort_keys=False)
+    spec = load_spec_text(text, "test.yaml")
+    line = build_model(spec)
+    return spec, line, make_plan(spec, line)
+
+
+def item(d: dict, name: str) -> dict:
+    for it in d["line"]:
+        ((_kind, el),) = it.items()
+        if el["name"] == name:
+            return el
+    raise KeyError(name)
+
+
+def synthetic_scan(plan, line, peak: dict[str, float], vib_amp: float = 0.0, failed=(), stalled=()):
+    """Envelopes with max |T| = peak[name] at WORST and half of it elsewhere; min = -0.2 peak at WORST
+    (so Q_Amax = 0.6 peak) and 0.1 peak elsewhere; steady state mean = 0.3 peak +- vib_amp."""
+    P, N, J = len(plan.phases_deg), len(line.springs), len(line.joints)
+    top = np.array([peak[s.name] for s in line.springs])
+    units = []
+    for c, s, b in plan.units():
+        if (c, s, b) in failed:
+            units.append(
+                UnitResult(c, s, b, ok=False, error="not converged: synthetic", error_kind="ConvergenceError")
+            )
+            continue
+        smax = np.tile(0.5 * top, (P, 1))
+        smin = np.tile(0.1 * top, (P, 1))
+        if (c, s, b) == WORST[:3]:
+            smax[WORST[3]] = top
+            smin[WORST[3]] = -0.2 * top
+        st = np.zeros(P, dtype=bool)
+        if (c, s, b) in stalled:
+            st[:] = True
+        units.append(
+            UnitResult(
+                c,
+                s,
+                b,
+                ok=True,
+                spring_max=smax,
+                spring_min=smin,
+                time_of_absmax=np.full((P, N), 0.1),
+                beta_max=np.full((P, J), plan.betas[b]),
+                beta_min=np.full((P, J), plan.betas[b]),
+                prop_speed_min=np.full(P, 0.9 * plan.speeds[s].prop_speed),
+                motor_speed_min=np.full(P, 50.0),
+                motor_torque_max=np.full(P, 1e3),
+                phase_actual=np.radians(plan.phases_deg),
+                stalled=st,
+                stall_time=np.zeros(P),
+                vib_max=0.3 * top + vib_amp,
+                vib_min=0.3 * top - vib_amp,
+                dt=1e-4,
+                periodicity=1e-8,
+                newton_per_step=2.0,
+                coupling_max=3,
+                steps=1000,
+                seconds=0.1,
+            )
+        )
+    return ScanResult.assemble(
+        plan,
+        units,
+        [s.name for s in line.springs],
+        [j.name for j in line.joints],
+        list(line.dynamic_joints),
+        meta={"run": {"units": len(units)}},
+    )
+
+
+TUG_PEAKS = {"motor shaft": 30e3, "elastic coupling": 40e3, "cardan tube": 44e3, "propeller shaft": 42e3}
+
+
+@pytest.fixture(scope="module")
+def tug():
+    return model_of(example("polar_tug.yaml"))
+
+
+def by_id(ev) -> dict:
+    return {c["id"]: c for c in ev.checks}
+
+
+def test_tug_checks_against_hand_computation(tug):
+    spec, line, plan = tug
+    scan = synthetic_scan(plan, line, TUG_PEAKS, vib_amp=500.0)
+    ev = evaluate(spec, line, plan, scan)
+    c = by_id(ev)
+    assert set(c) == {
+        "motor shaft/fsicr-yield",
+        "motor shaft/fsicr-fatigue",
+        "elastic coupling/coupling-peak",
+        "cardan tube/fsicr-yield",
+        "cardan tube/fsicr-fatigue",
+        "propeller shaft/fsicr-yield",
+        "propeller shaft/fsicr-fatigue",
+        "UJ1/cardan-peak",
+        "UJ2/cardan-peak",
+        "propeller shaft/m68-tau-c",
+    }
+    # FSICR 2017 606.4 (our reading, docs/rules.md decision 9): tau = 16 Q / (pi d^3) against
+    # sigma_y/sqrt(3)/1.3; propeller shaft d = 150 mm, yield 650 MPa, Q_peak = 42 kN*m:
+    # tau = 16*42000/(pi*0.15^3) = 63.38 MPa; capacity 650/1.7321/1.3 = 288.68 MPa
+    y = c["propeller shaft/fsicr-yield"]
+    assert y["demand"] == pytest.approx(16 * 42e3 / (math.pi * 0.15**3), rel=1e-12)
+    assert y["demand"] == pytest.approx(63.38e6, rel=1e-3)
+    assert y["capacity"] == pytest.approx(650e6 / math.sqrt(3) / 1.3, rel=1e-12)
+    assert y["passed"] and y["class_rule"] and y["unit"] == "Pa"
+    assert y["clause"].startswith("KR Ch 1 606.4") and y["rule_set"] == "fsicr-2017"
+    assert y["margin"] == pytest.approx(1 - y["demand"] / y["capacity"], rel=1e-12)
+    # fatigue: Q_Amax = (42 - (-0.2*42))/2 = 25.2 kN*m; tau_F = (0.436*650 + 77)/sqrt(3) = 208.08 MPa
+    # (UR I3 Rev.2 306 estimate), allowable 208.08/1.5 = 138.72 MPa
+    f = c["propeller shaft/fsicr-fatigue"]
+    assert f["demand"] == pytest.approx(16 * 25.2e3 / (math.pi * 0.15**3), rel=1e-12)
+    assert f["capacity"] == pytest.approx((0.436 * 650 + 77) / math.sqrt(3) / 1.5 * 1e6, rel=1e-12)
+    # hollow Cardan tube 193.7 x 171.7 mm: tau = 16 Q d / (pi (d^4 - d_i^4)), yield 690 MPa
+    t = c["cardan tube/fsicr-yield"]
+    assert t["demand"] == pytest.approx(16 * 44e3 * 0.1937 / (math.pi * (0.1937**4 - 0.1717**4)), rel=1e-9)
+    assert t["capacity"] == pytest.approx(690e6 / math.sqrt(3) / 1.3, rel=1e-12)
+    # elastic coupling UR I3 Rev.2 306.5(7): 40 kN*m < 0.8*75 = 60 kN*m
+    k = c["elastic coupling/coupling-peak"]
+    assert (k["demand"], k["capacity"], k["passed"], k["strict"]) == (40e3, 60e3, True, True)
+    assert k["clause"] == "KR Ch 2 306.5(7)" and "FSICR 2017 gives no criterion" in k["note"]
+    # Cardan joints: the largest peak of the adjacent springs (UJ1: coupling | tube; UJ2: tube | prop shaft)
+    u1, u2 = c["UJ1/cardan-peak"], c["UJ2/cardan-peak"]
+    assert u1["demand"] == 44e3 and u2["demand"] == 44e3 and u1["capacity"] == 90e3
+    assert not u1["class_rule"] and u1["clause"] == "maker's data, not a class rule"
+    assert u2["details"]["spring"] == "cardan tube"
+    # the worst grid point is where the synthetic maximum sits
+    w = y["worst"]
+    assert w["case"] == plan.cases[WORST[0]].case and w["phase_deg"] == plan.phases_deg[WORST[3]]
+    assert w["speed_rpm"] == plan.speeds[WORST[1]].rpm and w["beta0_deg"] == pytest.approx(5.0)
+    assert ev.verdict["status"] == "compliant" and ev.exit_code == 0
+
+
+def test_m68_steady_vibratory_stress(tug):
+    spec, line, plan = tug
+    scan = synthetic_scan(plan, line, TUG_PEAKS, vib_amp=500.0)
+    m = by_id(evaluate(spec, line, plan, scan))["propeller shaft/m68-tau-c"]
+    # UR M68 (rules.md §3): amplitude 500 N*m -> tau = 16*500/(pi*0.15^3) = 0.7545 MPa; sigma_B = 900 MPa
+    # capped at 600 (propeller shaft); C_D = 0.35 + 0.93*150^-0.2 = 0.69140; C_K = 0.55 (spec);
+    # scanned speeds 600, 696, 750 rpm -> lambda 0.8, 0.928, 1.0: the smallest tau_C is the flat branch
+    # tau_C = (600 + 160)/18 * 0.55 * 0.69140 * 1.38 = 22.157 MPa
+    c_d = 0.35 + 0.93 * 150**-0.2
+    assert c_d == pytest.approx(0.69140, abs=5e-6)
+    assert m["demand"] == pytest.approx(16 * 500 / (math.pi * 0.15**3), rel=1e-12)
+    assert m["capacity"] == pytest.approx(760 / 18 * 0.55 * c_d * 1.38 * 1e6, rel=1e-12)
+    assert m["capacity"] == pytest.approx(22.157e6, rel=1e-4)
+    assert m["worst"]["case"] is None and m["worst"]["phase_deg"] is None
+    rows = {round(r["speed_rpm"]): r for r in m["details"]["per_speed"]}
+    # lambda = 0.8 branch: 3 - 2*0.64 = 1.72 instead of 1.38
+    assert rows[600]["tau_c"] == pytest.approx(760 / 18 * 0.55 * c_d * 1.72 * 1e6, rel=1e-12)
+    assert m["clause"] == "KR 5-4 202.1(1)" and m["rule_set"] == "iacs-ur-m68"
+
+
+def test_undersized_propeller_shaft_fails_baltic():
+    d = example("polar_tug.yaml")
+    item(d, "propeller shaft")["d"] = "60 mm"
+    spec2, line2, plan2 = model_of(d)
+    ev = evaluate(spec2, line2, plan2, synthetic_scan(plan2, line2, TUG_PEAKS))
+    y = by_id(ev)["propeller shaft/fsicr-yield"]
+    # tau = 16*42000/(pi*0.06^3) = 990.3 MPa > 288.7 MPa
+    assert not y["passed"] and y["demand"] == pytest.approx(990.3e6, rel=1e-4)
+    assert y["clause"].startswith("KR Ch 1 606.4")
+    assert ev.verdict["status"] == "not compliant" and ev.exit_code == 1
+    assert "propeller shaft/fsicr-yield" in ev.verdict["failed_ids"]
+    assert ev.verdict["failed_class_rule"] >= 1
+
+
+def test_polar_shaft_required_diameter_pass_and_fail():
+    d = example("pc5_ducted.yaml")
+    peaks = {
+        "motor shaft": 1.2e6,
+        "thrust shaft": 1.3e6,
+        "intermediate shaft": 1.4e6,
+        "propeller shaft": 1.5e6,
+    }
+    spec, line, plan = model_of(
+        d,
+        {
+            **SMALL_ANALYSIS,
+            "speeds": {"from": "120 rpm", "to": "150 rpm", "step": "30 rpm"},
+            "inclinations": None,
+        },
+    )
+    ok = by_id(evaluate(spec, line, plan, synthetic_scan(plan, line, peaks)))["propeller shaft/ur-i3-torsion"]
+    # UR I3 Rev.2 306 (rules.md §2.2), plain solid shaft: d = 210*cbrt(Q_peak[kN*m]*1.5/sigma_0.2[MPa]) mm
+    # = 210*cbrt(1500*1.5/600) = 210*1.553616 = 326.26 mm <= 480 mm
+    assert ok["demand"] == pytest.approx(0.21 * (1500 * 1.5 / 600) ** (1 / 3), rel=1e-12)
+    assert ok["demand"] == pytest.approx(0.32626, rel=1e-4)
+    assert ok["capacity"] == pytest.approx(0.48) and ok["passed"] and ok["unit"] == "m"
+    assert ok["clause"].startswith("KR Ch 2 306") and ok["rule_set"] == "iacs-ur-i3-rev2"
+    item(d, "propeller shaft")["d"] = "300 mm"
+    spec, line, plan = model_of(
+        d,
+        {
+            **SMALL_ANALYSIS,
+            "speeds": {"from": "120 rpm", "to": "150 rpm", "step": "30 rpm"},
+            "inclinations": None,
+        },
+    )
+    ev = evaluate(spec, line, plan, synthetic_scan(plan, line, peaks))
+    bad = by_id(ev)["propeller shaft/ur-i3-torsion"]
+    assert not bad["passed"] and bad["demand"] == pytest.approx(ok["demand"], rel=1e-12)
+    assert bad["clause"].startswith("KR Ch 2 306") and ev.exit_code == 1
+    # no Cardan joint and no coupling in this line: only shaft checks (ice and M68)
+    assert {c["component_kind"] for c in ev.checks} == {"shaft"}
+
+
+def test_coupling_small_tkmax_and_fatigue_ratings(tug):
+    d = example("polar_tug.yaml")
+    cp = item(d, "elastic coupling")
+    cp["T_Kmax"] = "45 kN*m"
+    cp["T_KV"] = "20 kN*m"
+    spec, line, plan = model_of(d)
+    ev = evaluate(spec, line, plan, synthetic_scan(plan, line, TUG_PEAKS))
+    c = by_id(ev)
+    peak = c["elastic coupling/coupling-peak"]
+    # 40 kN*m < 0.8*45 = 36 kN*m is false
+    assert not peak["passed"] and peak["capacity"] == pytest.approx(36e3)
+    # Q_A(N=1e6)*S < T_KV (UR I3 Rev.2 306.5(7)): Q_Amax = 0.6*40 = 24 kN*m; N_ice = N_class*n with
+    # N_class = 6e6 (IA) and n = 12.5 rev/s (750 rpm) -> Z*N_ice = 4*7.5e7 = 3e8;
+    # Q_A(1e6) = 24*(1 - ln(1e6)/ln(3e8)) = 24*0.292195 = 7.0127 kN*m; demand 1.5*7.0127 = 10.519 kN*m
+    f = c["elastic coupling/coupling-fatigue-T_KV"]
+    assert f["demand"] == pytest.approx(1.5 * 24e3 * (1 - math.log(1e6) / math.log(3e8)), rel=1e-12)
+    assert f["demand"] == pytest.approx(10.519e3, rel=1e-4)
+    assert f["capacity"] == 20e3 and f["passed"]
+    assert ev.verdict["status"] == "not compliant" and ev.verdict["failed_ids"] == [
+        "elastic coupling/coupling-peak"
+    ]
+
+
+def test_clutch_check():
+    d = example("polar_tug.yaml")
+    for it in d["line"]:
+        if "coupling" in it:
+            it.clear()
+            it["clutch"] = {"name": "clutch", "k": "1.5 MN*m/rad", "static_friction_torque": "50 kN*m"}
+    spec, line, plan = model_of(d)
+    peaks = {**TUG_PEAKS, "clutch": 40e3}
+    peaks.pop("elastic coupling")
+    c = by_id(evaluate(spec, line, plan, synthetic_scan(plan, line, peaks)))["clutch/clutch-static-friction"]
+    # UR I3 Rev.2 306: 1.3*Q_peak = 52 kN*m > 50 kN*m -> fails
+    assert c["demand"] == pytest.approx(52e3) and c["capacity"] == 50e3 and not c["passed"]
+    assert c["component_kind"] == "clutch" and c["clause"] == "KR Ch 2 306"
+
+
+def test_stall_is_a_notice_not_a_failure(tug):
+    spec, line, plan = tug
+    scan = synthetic_scan(plan, line, TUG_PEAKS, stalled={(1, 0, 0)})
+    ev = evaluate(spec, line, plan, scan)
+    assert ev.verdict["status"] == "compliant" and ev.verdict["stalled_sequences"] == len(plan.phases_deg)
+    stall = [n for n in ev.verdict["notices"] if n["kind"] == "stall"]
+    assert len(stall) == 1 and stall[0]["severity"] == "warning"
+    assert "not be sufficiently powered" in stall[0]["message"] and stall[0]["clause"] == "KR Ch 1 605.6(4)"
+    assert stall[0]["points"] == [
+        {
+            "case": 2,
+            "speed_rpm": plan.speeds[0].rpm,
+            "beta0_deg": pytest.approx(5.0),
+            "phases": len(plan.phases_deg),
+        }
+    ]
+
+
+def test_failed_grid_point_is_analysis_failed(tug):
+    spec, line, plan = tug
+    scan = synthetic_scan(plan, line, TUG_PEAKS, failed={(0, 2, 0)})
+    ev = evaluate(spec, line, plan, scan)
+    assert ev.verdict["status"] == "analysis failed" and ev.exit_code == 3
+    assert ev.verdict["analysis_failures"] == 1
+    assert any(n["kind"] == "analysis" and n["severity"] == "error" for n in ev.verdict["notices"])
+    assert len(ev.checks) == 10  # still evaluated over the points that ran
+
+
+def test_nothing_checkable_is_not_compliant():
+    d = example("polar_tug.yaml")
+    for it in d["line"]:
+        ((_kind, el),) = it.items()
+        for key in ("material", "T_KN", "T_Kmax", "T_rated", "T_peak", "ck"):
+            el.pop(key, None)
+    spec, line, plan = model_of(d)
+    ev = evaluate(spec, line, plan, synthetic_scan(plan, line, TUG_PEAKS))
+    assert ev.checks == [] and ev.verdict["status"] == "not compliant" and ev.exit_code == 1
+    assert "no class-rule check" in ev.verdict["summary"]
+    assert sum(n["kind"] == "unchecked" for n in ev.verdict["notices"]) >= 6
+
+
+def test_no_resonance_estimate_beside_simulation(tug):
+    spec, line, plan = tug
+    ev = evaluate(spec, line, plan, synthetic_scan(plan, line, TUG_PEAKS))
+    sc = ev.shortcut
+    # FSICR 2017 605.6(3): Q_r = Q_emax + Q_max I/I_t. Main example: electric motor with Q_motor =
+    # 9.17 kN*m given (Table 1.20); the propeller shaft has every body but the propeller on its engine
+    # side; spider spin inertias 2 x 0.024 kg*m^2 belong to the engine side too.
+    J = [b.J for b in line.bodies]
+    I = sum(J[:-1]) + 2 * 0.024
+    It = I + J[-1]
+    row = next(r for r in sc["components"] if r["component"] == "propeller shaft")
+    assert row["I"] == pytest.approx(I, rel=1e-12) and row["I_t"] == pytest.approx(It, rel=1e-12)
+    assert row["Q_r"] == pytest.approx(9170.0 + plan.cases[0].q_max * I / It, rel=1e-12)
+    assert row["Q_peak_simulated"] == 42e3
+    # the first blade order resonance at 507 rpm lies in the 300-750 rpm range: not allowed
+    assert sc["applicable"] is False
+    assert any(abs(r["speed_rpm"] - 507.2) < 1.0 for r in sc["first_blade_order_resonances"])
+    assert by_id(ev)["propeller shaft/fsicr-yield"]["details"]["shortcut_Q_r"] == pytest.approx(row["Q_r"])
+
+
+def test_shortcut_allowed_without_resonance():
+    # pc5_ducted.yaml header: Z crosses mode 1 at 178 rpm, above the 45-150 rpm range and outside the UR
+    # I3 window n_b -+ 0.2 n_n = 141 -+ 30 rpm
+    spec, line, plan = model_of(
+        example("pc5_ducted.yaml"),
+        {
+            **SMALL_ANALYSIS,
+            "inclinations": None,
+            "speeds": {"from": "120 rpm", "to": "150 rpm", "step": "30 rpm"},
+        },
+    )
+    peaks = {s.name: 5e5 for s in line.springs}
+    sc = evaluate(spec, line, plan, synthetic_scan(plan, line, peaks)).shortcut
+    assert sc["applicable"] is True and sc["rule_set"] == "iacs-ur-i3-rev2"
+    assert sc["window_rpm"] == pytest.approx([111.0, 171.0])
+
+
+def test_results_document_schema_junit_and_roundtrip(tug, tmp_path):
+    spec, line, plan = tug
+    scan = synthetic_scan(plan, line, TUG_PEAKS, vib_amp=100.0, failed={(0, 0, 0)})
+    doc = build_results(spec, line, plan, scan)
+    schema = json.loads(SCHEMA_FILE.read_text(encoding="utf-8"))
+    jsonschema.Draft202012Validator.check_schema(schema)
+    jsonschema.Draft202012Validator(schema).validate(doc)
+    assert doc["schema"] == "shaftcheck.results/1" and "post" not in doc
+    assert doc["scan"]["springs"][0]["peak"][0][0][0] is None  # the failed point's slot is null
+    assert doc["rule_loads"]["q_max"]["value"] == pytest.approx(plan.cases[0].q_max)
+    curve = doc["excitation_curves"][0]
+    assert curve["angle_deg"][1] == 0.5 and curve["angle_deg"][-1] == pytest.approx(3 * 360.0)  # IA: N_Q = 3
+    # a broken document is refused by the schema (checks without a clause)
+    broken = copy.deepcopy(doc)
+    del broken["checks"][0]["clause"]
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.Draft202012Validator(schema).validate(broken)
+    # save / load round trip, and a file that is not a results document
+    save_results(doc, tmp_path / "r.json")
+    assert load_results(tmp_path / "r.json") == doc
+    (tmp_path / "scan.json").write_text(json.dumps({"schema": "shaftcheck.scan/1"}))
+    with pytest.raises(ResultsError, match="not a shaftcheck results document"):
+        load_results(tmp_path / "scan.json")
+    # JUnit: one test case per check plus one for the failed grid points
+    xml = junit_xml(doc)
+    assert xml == junit_xml(doc)  # deterministic
+    root = ET.fromstring(xml)
+    cases = root.findall("./testsuite/testcase")
+    assert len(cases) == len(doc["checks"]) + 1 and root.get("errors") == "1"
+    assert {c.get("classname") for c in cases} >= {"propeller shaft", "UJ1", "analysis"}
+
+
+def test_junit_failure_message_and_diff_flip(tug):
+    spec, line, plan = tug
+    good = build_results(spec, line, plan, synthetic_scan(plan, line, TUG_PEAKS))
+    worse = build_results(
+        spec, line, plan, synthetic_scan(plan, line, {**TUG_PEAKS, "elastic coupling": 61e3})
+    )
+    root = ET.fromstring(junit_xml(worse))
+    failures = root.findall("./testsuite/testcase/failure")
+    assert root.get("failures") == "1" and len(failures) == 1
+    msg = failures[0].get("message")
+    assert "61 kN*m" in msg and "60 kN*m" in msg and "KR Ch 2 306.5(7)" in msg
+    d = diff_results(good, worse)
+    assert (
+        d["exit_code"] == 1
+        and d["regressions"] == 1
+        and d["verdict"] == {"old": "compliant", "new": "not compliant", "changed": True}
+    )
+    assert [f["id"] for f in d["flips"]] == ["elastic coupling/coupling-peak"]
+    changed = {c["id"]: c for c in d["changed"]}
+    assert set(changed) == {"elastic coupling/coupling-peak", "UJ1/cardan-peak"}  # UJ1 follows the coupling
+    assert changed["elastic coupling/coupling-peak"]["demand_relative_change"] == pytest.approx(61 / 40 - 1)
+    back = diff_results(worse, good)
+    assert back["exit_code"] == 0 and back["flips"][0]["direction"] == "fail->pass"
+    same = diff_results(good, good)
+    assert same["exit_code"] == 0 and same["changed"] == [] and same["flips"] == []
+
+
+def test_plain_refuses_non_finite_numbers():
+    with pytest.raises(ValueError, match=r"scan\.x\[1\]"):
+        plain({"scan": {"x": [1.0, float("nan")]}})
+    assert plain({"a": (np.float64(1.5), np.int64(2), np.bool_(True))}) == {"a": [1.5, 2, True]}
