@@ -99,7 +99,7 @@ def speed_grid(
         if c.source != "blade":
             continue
         if start <= c.speed <= max(stop, mcr):
-            for r in refined_speeds(c.rpm, start / RPM, max(stop, mcr) / RPM):
+            for r in refined_speeds(c.rpm, start / RPM, max(stop, mcr) / RPM, quick):
                 pts.append((r, "resonance", f"{c.order_label} x mode {c.mode_name} ({c.rpm:.1f} rpm)"))
         if mcr < c.speed <= 1.05 * mcr or (c.multiple == 1 and mcr < c.speed <= 1.2 * mcr):
             above_mcr = True
@@ -109,7 +109,8 @@ def speed_grid(
             "a blade-order resonance lies just above MCR: speeds up to 105 % of MCR are included "
             "(FSICR 2017 605.6(4))"
         )
-    merged = merge_speeds(pts, tol_rpm=0.25 * step / RPM if not quick else 0.5 * step / RPM)
+    # only (near-)coincident speeds are merged: every speed of the spec's range is kept
+    merged = merge_speeds(pts, tol_rpm=min(0.05 * step / RPM, 0.5))
     return merged, notes
 
 
@@ -193,7 +194,7 @@ def make_plan(spec: Spec, line: ShaftLine, quick: bool = False) -> ScanPlan:
     if quick:
         notes.append(
             f"quick scan: phases every {QUICK_PHASE_STEP_DEG:g} deg, speed step x{QUICK_SPEED_FACTOR}, "
-            "coupling tolerance 1e-6; not for submission"
+            "resonances refined on and 2 % above only, coupling tolerance 1e-6; not for submission"
         )
     bend = exc.bending_for_spec(spec, rs).to_dict()
     if quick:

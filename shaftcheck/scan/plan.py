@@ -25,6 +25,7 @@ RPM = 2 * math.pi / 60.0
 
 # relative offsets of the refined speeds around a resonance (just below, on, and just above it)
 REFINE_OFFSETS = (-0.04, -0.02, -0.01, 0.0, 0.01, 0.02, 0.04)
+REFINE_OFFSETS_QUICK = (0.0, 0.02)  # on the resonance and just above it (UR I3 Rev.2 305.6(3))
 QUICK_PHASE_STEP_DEG = 10.0
 QUICK_SPEED_FACTOR = 3
 
@@ -147,9 +148,10 @@ def range_speeds(start_rpm: float, stop_rpm: float, step_rpm: float) -> list[flo
     return out
 
 
-def refined_speeds(crossing_rpm: float, lo_rpm: float, hi_rpm: float) -> list[float]:
+def refined_speeds(crossing_rpm: float, lo_rpm: float, hi_rpm: float, quick: bool = False) -> list[float]:
     """Speeds around a resonance crossing, clipped to [lo, hi]."""
-    return [crossing_rpm * (1 + o) for o in REFINE_OFFSETS if lo_rpm <= crossing_rpm * (1 + o) <= hi_rpm]
+    offsets = REFINE_OFFSETS_QUICK if quick else REFINE_OFFSETS
+    return [crossing_rpm * (1 + o) for o in offsets if lo_rpm <= crossing_rpm * (1 + o) <= hi_rpm]
 
 
 def merge_speeds(points: list[tuple[float, str, str]], tol_rpm: float) -> list[tuple[float, str, str]]:
@@ -158,8 +160,8 @@ def merge_speeds(points: list[tuple[float, str, str]], tol_rpm: float) -> list[t
     pts = sorted(points, key=lambda p: (p[0], priority.get(p[1], 9)))
     kept: list[tuple[float, str, str]] = []
     for p in pts:
-        if kept and abs(p[0] - kept[-1][0]) < tol_rpm:
-            if priority.get(p[1], 9) < priority.get(kept[-1][1], 9) and p[1] != kept[-1][1]:
+        if kept and abs(p[0] - kept[-1][0]) <= tol_rpm:
+            if priority.get(p[1], 9) < priority.get(kept[-1][1], 9):
                 kept[-1] = p
             continue
         kept.append(p)
