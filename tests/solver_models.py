@@ -71,3 +71,18 @@ def joint_chain_line(beta0: float, J_rotor: float, k: float, c: float, speed: fl
     pm = PrimeMoverModel("electric_motor", 0, 1.0, speed, ((0.0, 1e9), (1e4, 1e9)), "fixed_speed", 0.0, 0.0)
     pr = PropellerModel(2, 1.0, 0.3, 4, 1.0, "open", "fixed", 0.6, 0.0, speed, None, None)
     return ShaftLine("porter", bodies, springs, joints, pm, pr)
+
+
+def porter_line(beta0: float, J_rotor: float, k: float, c: float, speed: float) -> ShaftLine:
+    """Porter (1961) model: drive at constant speed, shaft k, a (nearly) massless input yoke, the joint,
+    and the rotor on the output yoke — the rotor's inertia is seen through R^2 (parametric excitation)."""
+    bodies = (
+        Body("drive", 1.0),
+        Body("yoke in", 1e-6 * J_rotor),
+        Body("rotor", J_rotor, kind="cardan", source=1, joint=0),
+    )
+    springs = (Spring("k", "shaft", 0, 1, k, c),)
+    joints = (Joint("UJ", 1, 2, beta0, 0.0, (0.0, 0.0, 0.0), False),)
+    pm = PrimeMoverModel("electric_motor", 0, 1.0, speed, ((0.0, 1e9), (1e4, 1e9)), "fixed_speed", 0.0, 0.0)
+    pr = PropellerModel(2, 1.0, 0.3, 4, 1.0, "open", "fixed", 0.6, 0.0, speed, None, None)
+    return ShaftLine("porter-parametric", bodies, springs, joints, pm, pr)

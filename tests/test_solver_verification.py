@@ -405,3 +405,65 @@ def test_newton_failure_is_a_typed_error_naming_phase_and_time():
         ice_batch(sa, op, replace(st, max_newton=1), steady, ice)
     text = str(err.value)
     assert "phase 0 deg" in text and "t =" in text and "step" in text
+
+
+# ---------------------------------------------------------------------------------------------------
+# V10 parametric instability, V17 resonance location in a speed sweep
+
+
+def _porter_growth(zeta: float, ratio: float, periods: int = 600) -> float:
+    """Largest twist over the run against the twist amplitude of its first 5 % (an unstable solution grows
+    until the nonlinearity detunes it, so the largest value, not the last, measures the growth)."""
+    from solver_models import porter_line
+
+    beta = math.radians(8.0)
+    J, w0 = 10.0, 2 * math.pi * 20.0
+    k = J * w0**2
+    line = porter_line(beta, J, k, 2 * zeta * w0 * J, ratio * w0)
+    sa = system_arrays(line)
+    dt = (2 * math.pi / w0) / 100
+    n = int(periods * (2 * math.pi / w0) / dt)
+    Om = ratio * w0
+    # start slightly twisted so that an unstable solution has something to grow from
+    hist, _ = march(sa, np.array([0.0, -1e-4]), np.array([Om, Om]), dt, n, record_every=1)
+    twist = hist.spring_torque[:, 0] / k
+    m = twist.size // 20
+    first = 0.5 * (twist[:m].max() - twist[:m].min())
+    return float(np.max(np.abs(twist - np.mean(twist))) / first)
+
+
+def test_V10_parametric_instability_and_damping_threshold():
+    """Porter model at 8 deg: unstable for shaft speed = omega0 when undamped or below the damping threshold
+    zeta_crit ~ r = tan^2(beta/2) = 0.00489 (theory notes §2.6: Floquet multiplier > 1 at zeta = 0.0045,
+    < 1 at 0.0052); outside the zone (Omega/omega0 = 0.97) the response stays bounded."""
+    # inside the undamped zone [0.9953, 1.0050] the twist grows by an order of magnitude (44-61x measured)
+    assert _porter_growth(0.0, 0.998) > 20.0
+    assert _porter_growth(0.0, 1.0) > 20.0
+    # just outside it the response stays at its initial level
+    assert _porter_growth(0.0, 0.99) < 1.2
+    assert _porter_growth(0.0, 1.006) < 1.2
+    # damping threshold: growth below zeta_crit, none above it
+    assert _porter_growth(0.0045, 1.0) > 1.5
+    assert _porter_growth(0.0065, 1.0) < 1.1
+
+
+def test_V17_second_order_resonance_at_half_the_natural_frequency():
+    """Joint order 2 of a single joint crosses the torsional mode at n = 60 f / 2: the steady vibratory
+    amplitude in a speed sweep peaks there (within the 1 % sweep step)."""
+    beta = math.radians(8.0)
+    J, w0, zeta = 10.0, 2 * math.pi * 20.0, 0.03
+    k = J * w0**2
+    amps = []
+    ratios = np.arange(0.44, 0.561, 0.01)
+    for ratio in ratios:
+        Om = ratio * w0
+        line = joint_chain_line(beta, J, k, 2 * zeta * w0 * J, Om)
+        sa = system_arrays(line)
+        dt = (2 * math.pi / w0) / 200
+        n = int(12 / (zeta * w0) / dt)
+        hist, _ = march(sa, np.zeros(2), np.array([Om, Om]), dt, n, record_every=1)
+        last = hist.t > hist.t[-1] - 4 * math.pi / Om
+        tw = hist.spring_torque[last, 0]
+        amps.append(0.5 * (tw.max() - tw.min()))
+    peak_ratio = ratios[int(np.argmax(amps))]
+    assert abs(peak_ratio - 0.5) <= 0.0101
