@@ -1,0 +1,90 @@
+"""``shaftcheck report``: re-render the compliance dossier (PDF, HTML) from a saved results.json."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from shaftcheck.cli import app
+from shaftcheck.cli.common import Exit, console, fail, print_json
+
+FORMATS = ("pdf", "html")
+
+
+def _formats(text: str, as_json: bool) -> list[str]:
+    wanted: list[str] = []
+    for part in text.split(","):
+        name = part.strip().lower()
+        if not name:
+            continue
+        if name not in FORMATS:
+            fail(
+                f"unknown format {part.strip()!r} in --format: use pdf and/or html, e.g. --format pdf,html",
+                Exit.BAD_INPUT,
+                as_json,
+            )
+        if name not in wanted:
+            wanted.append(name)
+    if not wanted:
+        fail("--format names no format: use pdf and/or html", Exit.BAD_INPUT, as_json)
+    return wanted
+
+
+@app.command("report")
+def report_command(
+    results: Annotated[Path, typer.Argument(help="results.json written by 'shaftcheck run'")],
+    out: Annotated[
+        Path | None,
+        typer.Option("--out", help="output directory (default: the directory of RESULTS)"),
+    ] = None,
+    formats: Annotated[str, typer.Option("--format", help="comma-separated: pdf, html")] = "pdf,html",
+    as_json: Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")] = False,
+) -> None:
+    """Re-render the dossier from saved results (no analysis is run).
+
+    Writes report.pdf and/or report.html into --out. Exit 0 when written; 2 when RESULTS is missing,
+    not JSON or not a shaftcheck results document, or a format is unknown.
+    """
+    from shaftcheck.report import ReportError, render
+    from shaftcheck.verdict import ResultsError, load_results
+
+    wanted = _formats(formats, as_json)
+    try:
+        doc = load_results(results)
+    except ResultsError as exc:
+        fail(str(exc), Exit.BAD_INPUT, as_json)
+    target = out if out is not None else results.resolve().parent
+    try:
+        written = render(doc, target, wanted)
+    except ReportError as exc:
+        fail(f"{results}: {exc}", Exit.BAD_INPUT, as_json)
+    except (KeyError, TypeError, ValueError, IndexError, AttributeError) as exc:
+        # a document that passed the schema check but whose content is malformed
+        fail(
+            f"{results}: the results document is malformed and cannot be rendered "
+            f"({type(exc).__name__}: {exc})",
+            Exit.BAD_INPUT,
+            as_json,
+        )
+    except OSError as exc:
+        fail(f"cannot write the dossier into {target}: {exc}", Exit.BAD_INPUT, as_json)
+    verdict = doc.get("verdict", {}) if isinstance(doc.get("verdict"), dict) else {}
+    if as_json:
+        print_json(
+            {
+                "ok": True,
+                "exit_code": int(Exit.OK),
+                "results": str(results),
+                "files": {k: str(v) for k, v in written.items()},
+                "vessel": doc.get("vessel", {}).get("name"),
+                "verdict": verdict.get("status"),
+            }
+        )
+    else:
+        for fmt, path in written.items():
+            console.print(f"wrote {fmt.upper()}: {path}", markup=False, highlight=False)
+        if verdict.get("summary"):
+            console.print(f"verdict of the results: {verdict['summary']}", markup=False, highlight=False)
+    raise typer.Exit(int(Exit.OK))

@@ -1,0 +1,1519 @@
+"""From the results document to the dossier's template context (DESIGN §7; docs/dossier.md).
+
+The dossier renders only from the results document (docs/results-contract.md): this module reads
+that document and prepares, section by section and in reading order, what the templates print —
+numbered figures (inline SVG) and tables, and for a section without data the one-line reason why it
+is left out. It computes no physics: every number shown is a number of the document, converted
+to the display unit (kN*m, rpm, deg, MPa) or, for the allowable lines on torque plots, a check's
+capacity expressed as a torque (see :func:`torque_allowables`).
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import math
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from markupsafe import Markup
+
+from shaftcheck.report import figures as figs
+from shaftcheck.report.fmt import deg, fixed, knm, num, pct, sci
+from shaftcheck.report.svg import figure_svg
+
+RPM = 60.0 / (2.0 * math.pi)  # rad/s -> rpm
+SHORT_TABLE_ROWS = 8
+BAND_LABELS_DEFAULT = ("0–150 Hz", "150–500 Hz", "> 500 Hz")
+RULE_TITLES = {
+    "fsicr-2017": "Finnish-Swedish Ice Class Rules 2017 (FSICR 2017, TRAFI/494131/03.04.01.00/2016)",
+    "iacs-ur-i3-rev2": "IACS UR I3 Rev.2 (Jan 2023), machinery requirements for Polar Class ships",
+}
+# the rules as we read them: the clause numbering of the KR transcription (KR GC-14-E, 2025)
+RULE_SOURCE = {
+    "fsicr-2017": "clause numbers as in the KR transcription of FSICR 2017 ch. 6 (KR GC-14-E Ch 1 Sec 6)",
+    "iacs-ur-i3-rev2": "clause numbers as in the KR transcription of UR I3 Rev.2 (KR GC-14-E Ch 2 Sec 3)",
+}
+
+
+# --------------------------------------------------------------------------------------------------
+# numbered items
+
+
+@dataclass
+class Fig:
+    """A numbered figure: inline SVG, a short title (list of figures) and the caption that follows it."""
+
+    number: int
+    key: str
+    title: str
+    caption: str
+    svg: Markup
+
+
+@dataclass
+class Table:
+    """A numbered table. ``rows`` hold cells: a string, or a dict {text, cls} for a styled cell."""
+
+    number: int
+    key: str
+    caption: str
+    head: list[str]
+    rows: list[list[Any]]
+    cls: str = ""
+    notes: list[str] = field(default_factory=list)
+
+
+@dataclass
+class Section:
+    """A numbered section of the dossier; ``omitted`` is the one-line reason when it has no data."""
+
+    id: str
+    number: int
+    title: str
+    omitted: str | None = None
+    data: dict[str, Any] = field(default_factory=dict)
+
+
+class Numbering:
+    """Figure and table counters in reading order."""
+
+    def __init__(self) -> None:
+        self.figures: list[Fig] = []
+        self.tables: list[Table] = []
+
+    def figure(self, fig: Any, title: str, caption: str = "") -> Fig:
+        n = len(self.figures) + 1
+        key = f"fig{n}"
+        # generated SVG: user text is drawn as glyph paths, matplotlib's escaped comments are removed
+        svg = Markup(figure_svg(fig, key))
+        item = Fig(number=n, key=key, title=title, caption=caption, svg=svg)
+        self.figures.append(item)
+        return item
+
+    def table(
+        self,
+        caption: str,
+        head: list[str],
+        rows: list[list[Any]],
+        cls: str = "",
+        notes: list[str] | None = None,
+    ) -> Table:
+        n = len(self.tables) + 1
+        if len(rows) <= SHORT_TABLE_ROWS:
+            cls = f"{cls} short".strip()  # kept on one page with its caption
+        item = Table(
+            number=n, key=f"tab{n}", caption=caption, head=head, rows=rows, cls=cls, notes=notes or []
+        )
+        self.tables.append(item)
+        return item
+
+
+# --------------------------------------------------------------------------------------------------
+# small helpers
+
+
+def _g(d: Any, *keys: Any, default: Any = None) -> Any:
+    """Nested get: _g(doc, 'a', 'b', 0) -> doc['a']['b'][0], or ``default`` where anything is missing."""
+    cur = d
+    for k in keys:
+        if isinstance(cur, Mapping) and k in cur:
+            cur = cur[k]
+        elif (
+            isinstance(cur, Sequence)
+            and not isinstance(cur, str)
+            and isinstance(k, int)
+            and -len(cur) <= k < len(cur)
+        ):
+            cur = cur[k]
+        else:
+            return default
+    return cur if cur is not None else default
+
+
+def cell(text: Any, cls: str = "") -> dict[str, str]:
+    return {"text": str(text), "cls": cls}
+
+
+def where_text(worst: Mapping[str, Any] | None, beta: bool = True) -> str:
+    """'case 2, 507.2 rpm, β0 = 8°, φ0 = 131°' from a worst-point record (``beta``: print β0; a line
+    without Cardan joints has none)."""
+    if not worst:
+        return "–"
+    parts = []
+    if worst.get("case") is not None:
+        parts.append(f"case {worst['case']}")
+    if worst.get("speed_rpm") is not None:
+        parts.append(f"{fixed(worst['speed_rpm'], 1)} rpm")
+    if beta and worst.get("beta0_deg") is not None:
+        parts.append(f"β0 = {num(worst['beta0_deg'], 3)}°")
+    if worst.get("phase_deg") is not None:
+        parts.append(f"φ0 = {fixed(worst['phase_deg'], 0)}°")
+    if worst.get("stalled"):
+        parts.append("propeller stalled")
+    return ", ".join(parts) or "–"
+
+
+def quantity_text(value: Any, unit: str) -> str:
+    """A check's demand or capacity in its display unit (N*m -> kN*m, Pa -> MPa, m -> mm)."""
+    if value is None:
+        return "–"
+    if unit == "N*m":
+        return f"{knm(value)} kN·m"
+    if unit == "Pa":
+        return f"{num(float(value) / 1e6)} MPa"
+    if unit == "m":
+        return f"{num(float(value) * 1e3)} mm"
+    if unit in ("", "-", "1"):
+        return num(value)
+    return f"{num(value)} {unit}"
+
+
+def check_quantity(check: Mapping[str, Any]) -> str | None:
+    """Which scanned torque a check judges: 'peak' (Q_peak), 'amplitude' (Q_Amax) or None."""
+    text = f"{check.get('formula') or ''} {check.get('criterion') or ''}"
+    if "Q_A" in text or ("amplitude" in text and "vibrat" not in text):
+        return "amplitude"
+    if "Q_peak" in text or "|T|" in text:
+        return "peak"
+    return None
+
+
+def torque_allowables(check: Mapping[str, Any]) -> tuple[str, float] | None:
+    """The allowable of a torque-type check expressed as a torque [N*m]: (quantity, torque) or None.
+
+    * unit N*m: the capacity itself;
+    * unit Pa (a nominal stress, linear in the torque): T_allow = Q / utilisation, Q the judged
+      torque (details Q_peak or Q_Amax), so T_allow / Q = capacity / demand exactly;
+    * anything else (a required diameter grows with the cube root of the torque): None, no line.
+    """
+    quantity = check_quantity(check)
+    if quantity is None:
+        return None
+    unit = check.get("unit")
+    if unit == "N*m":
+        return quantity, float(check["capacity"])
+    if unit == "Pa":
+        q = _g(check, "details", "Q_peak" if quantity == "peak" else "Q_Amax")
+        u = check.get("utilisation")
+        if q is None or not u:
+            return None
+        return quantity, float(q) / float(u)
+    return None
+
+
+def status_cls(status: str | None) -> str:
+    s = (status or "").upper()
+    if s.startswith("VERIFIED"):
+        return "st-ok"
+    if s.startswith("UNVERIFIED"):
+        return "st-bad"
+    return "st-warn"
+
+
+def resolve_date(
+    vessel: Mapping[str, Any],
+    environ: Mapping[str, str] | None = None,
+    input_vessel: Mapping[str, Any] | None = None,
+) -> tuple[str, str]:
+    """(date, where it comes from) of the dossier.
+
+    1. ``vessel.date`` when the input file gives it (``input_vessel``: the vessel record of the input's
+       canonical JSON; when it is unknown, a date in ``vessel`` counts as given);
+    2. else SOURCE_DATE_EPOCH (UTC day), for reproducible builds;
+    3. else the date the results document carries (the day of the analysis run);
+    4. else today's date. Cases 3 and 4 are stated as such on the cover.
+    """
+    env = os.environ if environ is None else environ
+    given = vessel.get("date") if input_vessel is None else input_vessel.get("date")
+    if given:
+        return str(given), "vessel.date of the input"
+    epoch = env.get("SOURCE_DATE_EPOCH")
+    if epoch:
+        try:
+            day = _dt.datetime.fromtimestamp(int(epoch), tz=_dt.UTC).date().isoformat()
+            return day, "SOURCE_DATE_EPOCH"
+        except (ValueError, OverflowError, OSError):
+            pass
+    if vessel.get("date"):
+        return str(vessel["date"]), (
+            "day of the analysis run: the input gives no vessel.date and SOURCE_DATE_EPOCH is not set"
+        )
+    return (
+        _dt.date.today().isoformat(),
+        "day of rendering: the input gives no vessel.date and SOURCE_DATE_EPOCH is not set",
+    )
+
+
+# --------------------------------------------------------------------------------------------------
+# the builder
+
+# section ids and titles in reading order (the numbers follow from this order)
+SECTIONS = (
+    ("verdict", "Verdict"),
+    ("model", "Shaft line model"),
+    ("modes", "Natural frequencies and mode shapes"),
+    ("campbell", "Campbell diagram"),
+    ("loads", "Rule ice loads: Q_max derivation"),
+    ("excitation", "Ice torque excitation per case"),
+    ("sweeps", "Speed sweeps: envelopes per component"),
+    ("phase", "Dangerous phase"),
+    ("histories", "Worst-case time histories"),
+    ("bands", "Band amplitudes"),
+    ("checks", "Checks in detail"),
+    ("solver", "Solver settings and convergence evidence"),
+    ("assumptions", "Assumptions and limitations"),
+    ("input", "Input echo"),
+)
+SECTION_NUMBER = {sid: k + 1 for k, (sid, _) in enumerate(SECTIONS)}
+SECTION_TITLE = dict(SECTIONS)
+
+
+def _dedupe_crossings(rows: Sequence[Mapping[str, Any]]) -> list[Mapping[str, Any]]:
+    """Resonance records once per (order, mode, speed to 0.1 rpm): the inclinations repeat them."""
+    seen: set[tuple[Any, Any, float]] = set()
+    out = []
+    for r in rows:
+        key = (
+            r.get("order") or r.get("order_label"),
+            r.get("mode"),
+            round(float(r.get("speed_rpm", r.get("rpm", 0))), 1),
+        )
+        if key not in seen:
+            seen.add(key)
+            out.append(r)
+    return out
+
+
+def _flat_numbers(values: Any) -> list[float]:
+    """Every number of a nested list (None skipped)."""
+    if values is None:
+        return []
+    if isinstance(values, int | float) and not isinstance(values, bool):
+        return [float(values)]
+    if isinstance(values, Sequence) and not isinstance(values, str):
+        return [x for v in values for x in _flat_numbers(v)]
+    return []
+
+
+class DossierBuilder:
+    """Builds the context of ``templates/dossier.html.j2`` from a results document."""
+
+    def __init__(self, doc: Mapping[str, Any], environ: Mapping[str, str] | None = None):
+        self.doc = doc
+        self.environ = environ
+        self.n = Numbering()
+        self.sections: list[Section] = []
+        self.model = _g(doc, "model", default={})
+        self.scan = _g(doc, "scan", default={})
+        self.post = _g(doc, "post", default={})
+        self.checks = list(_g(doc, "checks", default=[]))
+        self.verdict = _g(doc, "verdict", default={})
+
+    @property
+    def has_joints(self) -> bool:
+        return bool(_g(self.model, "joints", default=[]))
+
+    def where(self, worst: Mapping[str, Any] | None) -> str:
+        """Grid point text; β0 only for a line with Cardan joints."""
+        return where_text(worst, beta=self.has_joints)
+
+    # ---- scan accessors -------------------------------------------------------------------------
+    @property
+    def grid(self) -> Mapping[str, Any]:
+        return _g(self.scan, "grid", default={})
+
+    @property
+    def cases(self) -> list[int]:
+        return [int(c) for c in _g(self.grid, "cases", default=[])]
+
+    @property
+    def rpm(self) -> list[float]:
+        return [float(r) for r in _g(self.grid, "rpm", default=[])]
+
+    @property
+    def betas(self) -> list[float]:
+        return [float(b) for b in _g(self.grid, "betas_deg", default=[])]
+
+    def springs_scan(self) -> list[Mapping[str, Any]]:
+        return list(_g(self.scan, "springs", default=[]))
+
+    def joints_scan(self) -> list[Mapping[str, Any]]:
+        return list(_g(self.scan, "joints", default=[]))
+
+    # ---- sections ---------------------------------------------------------------------------------
+    def section(self, sid: str, omitted: str | None = None, **data: Any) -> Section:
+        s = Section(id=sid, number=SECTION_NUMBER[sid], title=SECTION_TITLE[sid], omitted=omitted, data=data)
+        self.sections.append(s)
+        return s
+
+    def build(self) -> dict[str, Any]:
+        import matplotlib
+        import matplotlib.style
+
+        from shaftcheck.report.svg import SVG_RC
+
+        cover = self.cover()
+        # matplotlib's defaults plus the dossier's settings, whatever the user's matplotlibrc says:
+        # text properties are fixed when an artist is created, so the figures are built inside
+        with matplotlib.style.context("default"), matplotlib.rc_context(SVG_RC):
+            for sid, _ in SECTIONS:
+                getattr(self, f"{sid}_section")()
+        return {
+            "cover": cover,
+            "sections": self.sections,
+            "secno": SECTION_NUMBER,
+            "figures": self.n.figures,
+            "tables": self.n.tables,
+        }
+
+    # ---- cover ------------------------------------------------------------------------------------
+    def _input_vessel(self) -> Mapping[str, Any] | None:
+        """The vessel record of the input as written (canonical JSON of the spec), None if unknown."""
+        import json
+
+        text = _g(self.doc, "input", "canonical_json")
+        if not isinstance(text, str):
+            return None
+        try:
+            vessel = json.loads(text).get("vessel")
+        except (ValueError, AttributeError):
+            return None
+        return vessel if isinstance(vessel, Mapping) else None
+
+    def cover(self) -> dict[str, Any]:
+        v = _g(self.doc, "vessel", default={})
+        sw = _g(self.doc, "software", default={})
+        inp = _g(self.doc, "input", default={})
+        date, date_source = resolve_date(v, self.environ, self._input_vessel())
+        rules = str(v.get("rules", ""))
+        document = v.get("rule_document")
+        edition = v.get("rule_edition")
+        title = v.get("rule_title") or RULE_TITLES.get(rules, rules)
+        return {
+            "vessel": v.get("name") or "(unnamed vessel)",
+            "project": v.get("project"),
+            "notation": v.get("notation"),
+            "ice_class": v.get("ice_class"),
+            "rules": rules,
+            "rules_title": title,
+            "rules_document": document,
+            "rules_edition": edition,
+            "rules_source": RULE_SOURCE.get(rules, ""),
+            "rules_sha256": v.get("rules_sha256"),
+            "revision": v.get("revision") or "0",
+            "author": v.get("author"),
+            "date": date,
+            "date_source": date_source,
+            "software": sw.get("name", "shaftcheck"),
+            "version": sw.get("version", "?"),
+            "solver_version": sw.get("solver_version"),
+            "platform": ", ".join(f"{k} {sw[k]}" for k in ("python", "numpy", "scipy", "numba") if sw.get(k)),
+            "input_file": inp.get("file"),
+            "sha256": inp.get("sha256"),
+            "schema": self.doc.get("schema"),
+            "status": self.verdict.get("status", "no verdict"),
+            "summary": self.verdict.get("summary"),
+            "quick": bool(self.verdict.get("quick") or _g(self.scan, "quick", default=False)),
+            "notices": len(self.verdict.get("notices") or []),
+            "warnings": sum(
+                1 for n in self.verdict.get("notices") or [] if n.get("severity") in ("warning", "error")
+            ),
+        }
+
+    # ---- verdict ----------------------------------------------------------------------------------
+    def verdict_section(self) -> None:
+        if not self.checks and not self.verdict:
+            self.section("verdict", "the results document holds no checks and no verdict")
+            return
+        rows = []
+        for c in self.checks:
+            passed = bool(c.get("passed"))
+            basis = "class rule" if c.get("class_rule", True) else "maker's data, not a class rule"
+            rows.append(
+                [
+                    c.get("component", ""),
+                    c.get("criterion", ""),
+                    quantity_text(c.get("demand"), c.get("unit", "")),
+                    quantity_text(c.get("capacity"), c.get("unit", "")),
+                    pct(c.get("utilisation")),
+                    cell("PASS" if passed else "FAIL", "pass" if passed else "fail"),
+                    basis,
+                    c.get("clause", ""),
+                ]
+            )
+        table = (
+            self.n.table(
+                "Verdict table: every check, its demand against its capacity (utilisation = demand / "
+                "capacity). The formula, worst grid point and notes of each check are in section "
+                f"{SECTION_NUMBER['checks']}.",
+                ["component", "criterion", "demand", "capacity", "utilisation", "result", "basis", "clause"],
+                rows,
+                cls="verdict",
+            )
+            if rows
+            else None
+        )
+        notices = list(self.verdict.get("notices", []) or [])
+        self.section("verdict", None, table=table, notices=notices, verdict=self.verdict)
+
+    # ---- model ------------------------------------------------------------------------------------
+    def model_section(self) -> None:
+        m = self.model
+        bodies = list(_g(m, "bodies", default=[]))
+        if not bodies:
+            self.section("model", "the results document holds no model")
+            return
+        springs = list(_g(m, "springs", default=[]))
+        joints = list(_g(m, "joints", default=[]))
+        t_next = len(self.n.tables) + 1
+        fig = self.n.figure(
+            figs.line_schematic(m),
+            "Line schematic",
+            "Prime mover (orange) to propeller (blue). Blocks: lumped inertias, numbered as in Table "
+            f"{t_next}, height ∝ J^¼; zigzags: torsional springs k1…k{len(springs)} of Table {t_next + 1} "
+            "(blue: couplings); circles: Cardan joints with their design inclination β0 (shaft kinks drawn "
+            "at 3× the real angle).",
+        )
+        brows = []
+        for i, b in enumerate(bodies):
+            kind = {
+                "independent": "inertia",
+                "gear": f"gear output (ratio {num(b.get('ratio'))})",
+                "cardan": "Cardan output yoke",
+            }.get(b.get("kind"), str(b.get("kind")))
+            brows.append(
+                [
+                    str(i + 1),
+                    b.get("name", ""),
+                    num(b.get("J")),
+                    num(b.get("c_abs")) if b.get("c_abs") else "–",
+                    kind,
+                    ", ".join(b.get("elements", []) or []),
+                ]
+            )
+        t_bodies = self.n.table(
+            "Lumped inertias of the model (J includes every element lumped on the body; the inertia of a "
+            "shaft is split half to each end).",
+            ["no.", "body", "J [kg·m²]", "c_abs [N·m·s/rad]", "kind", "input elements lumped here"],
+            brows,
+        )
+        srows = []
+        for k, s in enumerate(springs):
+            geom = "–"
+            if s.get("d"):
+                geom = num(float(s["d"]) * 1e3) + (f" / {num(float(s['d_i']) * 1e3)}" if s.get("d_i") else "")
+            mat = "–"
+            if s.get("uts"):
+                mat = f"{num(float(s['uts']) / 1e6)} / {num(float(s.get('yield_strength') or 0.0) / 1e6)}"
+            ratings = []
+            for key in ("T_KN", "T_Kmax", "T_Kmax1", "T_KV", "delta_T_Kmax", "static_friction_torque"):
+                if s.get(key):
+                    ratings.append(f"{key.replace('static_friction_torque', 'friction')} {knm(s[key])}")
+            srows.append(
+                [
+                    f"k{k + 1}",
+                    s.get("name", ""),
+                    s.get("kind", ""),
+                    f"{int(s.get('a', 0)) + 1}–{int(s.get('b', 0)) + 1}",
+                    num(float(s.get("k", 0.0)) / 1e6),
+                    num(s.get("c")),
+                    geom,
+                    mat,
+                    s.get("section") or "–",
+                    ", ".join(ratings) or "–",
+                ]
+            )
+        t_springs = self.n.table(
+            "Torsional springs (shafts, couplings) with the data of the checks. d / d_i: outer / bore "
+            "diameter; UTS / yield of the material; ratings in kN·m.",
+            [
+                "no.",
+                "spring",
+                "kind",
+                "bodies",
+                "k [MN·m/rad]",
+                "c [N·m·s/rad]",
+                "d / d_i [mm]",
+                "UTS / yield [MPa]",
+                "section",
+                "ratings [kN·m]",
+            ],
+            srows,
+        )
+        t_joints = None
+        if joints:
+            jrows = []
+            for jt in joints:
+                dyn = bool(jt.get("dynamic"))
+                pair = int(jt.get("pair", -1))
+                jrows.append(
+                    [
+                        jt.get("name", ""),
+                        deg(jt.get("beta0")),
+                        deg(jt.get("psi")),
+                        "moving (degree of freedom)" if dyn else "fixed",
+                        num(float(jt.get("k_beta", 0.0)) / 1e6) if dyn else "–",
+                        num(jt.get("J_beta")) if dyn else "–",
+                        num(jt.get("c_beta")) if dyn else "–",
+                        " / ".join(num(x) for x in jt.get("spider_I", [])),
+                        knm(jt.get("T_rated")),
+                        knm(jt.get("T_peak")),
+                        (
+                            f"pair with {joints[pair].get('name', '')}, {jt.get('arrangement', 'Z')}"
+                            if 0 <= pair < len(joints)
+                            else "single joint"
+                        ),
+                    ]
+                )
+            t_joints = self.n.table(
+                "Cardan joints. β0: design inclination; ψ: input-yoke phase; k_β, J_β, c_β: tilt support of "
+                "a moving joint; spider inertias about arm 1 / arm 2 / normal; T_rated, T_peak: maker's "
+                "ratings.",
+                [
+                    "joint",
+                    "β0 [deg]",
+                    "ψ [deg]",
+                    "inclination",
+                    "k_β [MN·m/rad]",
+                    "J_β [kg·m²]",
+                    "c_β [N·m·s/rad]",
+                    "spider I [kg·m²]",
+                    "T_rated [kN·m]",
+                    "T_peak [kN·m]",
+                    "arrangement",
+                ],
+                jrows,
+            )
+        self.section(
+            "model",
+            None,
+            schematic=fig,
+            bodies=t_bodies,
+            springs=t_springs,
+            joints=t_joints,
+            plant=self._plant_table(),
+            notes=list(_g(m, "notes", default=[]) or []),
+        )
+
+    def _plant_table(self) -> Table:
+        pm = _g(self.model, "prime_mover", default={})
+        pr = _g(self.model, "propeller", default={})
+        control = str(pm.get("control", "–"))
+        if control == "speed":
+            control += f" (PI: kp = {num(pm.get('kp'))} N·m·s/rad, ki = {num(pm.get('ki'))} N·m/rad)"
+        rows = [
+            [
+                "prime mover",
+                f"{str(pm.get('kind', '')).replace('_', ' ')}, rated "
+                f"{num(float(pm.get('rated_power', 0.0)) / 1e3)} kW at "
+                f"{num(float(pm.get('rated_speed', 0.0)) * RPM)} rpm"
+                + (", direct drive" if pm.get("direct_drive") else ""),
+            ],
+            ["control", control],
+            [
+                "maximum torque curve",
+                "; ".join(f"{num(w * RPM)} rpm: {knm(t)} kN·m" for w, t in (pm.get("torque_curve") or []))
+                or "–",
+            ],
+        ]
+        if pm.get("harmonics"):
+            rows.append(
+                [
+                    "excitation harmonics",
+                    "; ".join(
+                        f"order {num(o)}: {knm(a)} kN·m, phase {deg(ph, 3)}°" for o, a, ph in pm["harmonics"]
+                    ),
+                ]
+            )
+        rows += [
+            [
+                "propeller",
+                f"D = {num(pr.get('diameter'))} m, hub d = {num(pr.get('hub_diameter'))} m, Z = "
+                f"{pr.get('blades', '–')}, P0.7 = {num(pr.get('pitch_07'))} m, EAR = "
+                f"{num(pr.get('expanded_area_ratio'))}, {pr.get('kind', '')}, {pr.get('pitch', '')} pitch",
+            ],
+            [
+                "propeller load",
+                f"Q = Q0·(n/n0)·|n/n0| with Q0 = {knm(pr.get('torque_at_rated'))} kN·m at n0 = "
+                f"{num(float(pr.get('rated_speed', 0.0)) * RPM)} rpm"
+                + (
+                    f"; MCR bollard speed {num(float(pr['bollard_speed']) * RPM)} rpm"
+                    if pr.get("bollard_speed")
+                    else ""
+                ),
+            ],
+        ]
+        if pr.get("distance_to_joint"):
+            rows.append(
+                [
+                    "ice bending lever",
+                    "propeller plane to the centre of the joint nearest the propeller: "
+                    f"{num(pr['distance_to_joint'])} m",
+                ]
+            )
+        return self.n.table("Prime mover and propeller as modelled.", ["item", "value"], rows, cls="kv")
+
+    # ---- modes ------------------------------------------------------------------------------------
+    def modes_section(self) -> None:
+        from shaftcheck.model.modes import ModalResult
+
+        modes = _g(self.doc, "modes", default=[])
+        if isinstance(modes, Mapping):
+            modes = [modes]
+        if not modes:
+            self.section("modes", "the results document holds no modal analysis")
+            return
+        results = [ModalResult.from_dict(m) for m in modes]
+        betas = [m.get("beta0_deg") for m in modes]
+        first = results[0]
+        multi = len(results) > 1
+        head = ["mode", "kind", "dominant spring"]
+        for b in betas:
+            suffix = f" at β0 = {num(b, 3)}°" if multi and b is not None else ""
+            head += [f"f [Hz]{suffix}", "f [1/min]", "ζ [-]"]
+        rows = []
+        for mi in first.elastic:
+            row = [first.names[mi], first.kind[mi], first.dominant[mi]]
+            for r in results:
+                if mi < len(r.natural_frequencies_hz):
+                    z = r.damping_ratios[mi]
+                    f = float(r.natural_frequencies_hz[mi])
+                    row += [num(f), num(60.0 * f), "–" if z is None else num(z, 3)]
+                else:
+                    row += ["–", "–", "–"]
+            rows.append(row)
+        table = self.n.table(
+            "Natural frequencies of the linearised line (joint-angle dependence averaged over a revolution) "
+            f"and modal damping ratios (propeller damping linearised at {num(first.speed * RPM)} rpm). The "
+            "rigid-body rotation (0 Hz) is not listed.",
+            head,
+            rows,
+        )
+        diff = 0.0
+        for r in results[1:]:
+            if r.body_amplitudes.shape == first.body_amplitudes.shape:
+                cols = first.elastic
+                diff = max(
+                    diff, float(abs(r.body_amplitudes[:, cols] - first.body_amplitudes[:, cols]).max())
+                )
+        fig_obj = first.plot_modes()
+        w, h = fig_obj.get_size_inches()
+        if h > 6.2:  # below the frequency table on one A4 page: the panels share the height
+            fig_obj.set_size_inches(w, 6.2)
+        if len(fig_obj.axes) > 1:  # one y label for the stacked panels (the per-panel ones would overlap)
+            label = fig_obj.axes[0].get_ylabel()
+            for ax in fig_obj.axes:
+                ax.set_ylabel("")
+            fig_obj.supylabel(label, fontsize=8)
+        b0 = betas[0]
+        caption = "Angles of the bodies referred to the prime-mover shaft, largest = 1 per mode"
+        if b0 is not None:
+            caption += f", at β0 = {num(b0, 3)}°"
+        if multi:
+            caption += (
+                ". At the other inclinations the normalised amplitudes differ from these by at most "
+                f"{num(diff, 2)}"
+            )
+        fig = self.n.figure(fig_obj, "Mode shapes", caption + ".")
+        self.section("modes", None, table=table, figure=fig)
+
+    # ---- campbell ---------------------------------------------------------------------------------
+    def campbell_section(self) -> None:
+        from shaftcheck.model.campbell import CampbellResult
+
+        data = _g(self.doc, "campbell")
+        if isinstance(data, Sequence) and not isinstance(data, str):
+            data = data[0] if data else None
+        if not data:
+            self.section("campbell", "the results document holds no Campbell diagram")
+            return
+        cb = CampbellResult.from_dict(data)
+        fig = self.n.figure(
+            cb.plot(),
+            "Campbell diagram",
+            "Natural frequencies of the linearised "
+            f"line{' at the design inclinations' if self.has_joints else ''} against propeller speed; "
+            f"operating range {num(cb.operating_range[0] * RPM)}–{num(cb.operating_range[1] * RPM)} rpm "
+            f"shaded; {self._order_text(cb)}; filled circles: crossings inside the operating range, open "
+            "circles: outside it.",
+        )
+        rows = []
+        for c in cb.crossings:
+            rows.append(
+                [
+                    c.order_label,
+                    c.source.replace("_", " "),
+                    c.mode_name,
+                    c.mode_label,
+                    num(c.frequency_hz),
+                    fixed(c.rpm, 1),
+                    f"{fixed(c.band_rpm[0], 0)}–{fixed(c.band_rpm[1], 0)}",
+                    cell("yes", "warn") if c.in_operating_range else "no",
+                ]
+            )
+        table = (
+            self.n.table(
+                "Crossings of the excitation orders with the natural frequencies; ±20 %: the resonance "
+                "window of the rules' no-resonance condition (FSICR 2017 605.6(3), UR I3 Rev.2 305.6(4)).",
+                [
+                    "order",
+                    "source",
+                    "mode",
+                    "dominant spring",
+                    "f [Hz]",
+                    "speed [rpm]",
+                    "±20 % [rpm]",
+                    "in operating range",
+                ],
+                rows,
+            )
+            if rows
+            else None
+        )
+        fbr = _dedupe_crossings(list(data.get("first_blade_order_resonances", []) or []))
+        self.section("campbell", None, figure=fig, table=table, first_blade=fbr)
+
+    @staticmethod
+    def _order_text(cb: Any) -> str:
+        """Which excitation orders the Campbell diagram draws, in words."""
+        sources = {o.source for o in cb.orders}
+        parts = []
+        if "blade" in sources:
+            parts.append("blade orders (per propeller revolution)")
+        if "joint" in sources:
+            parts.append("joint orders 2 and 4 (per revolution of each joint's input shaft)")
+        if "prime_mover" in sources:
+            parts.append("prime-mover orders (per revolution of the prime mover)")
+        if "user" in sources:
+            parts.append("further orders of the input")
+        text = (
+            ", ".join(parts[:-1]) + (" and " if len(parts) > 1 else "") + (parts[-1] if parts else "no order")
+        )
+        return text + ", all referred to the propeller speed"
+
+    # ---- loads ------------------------------------------------------------------------------------
+    def loads_section(self) -> None:
+        rl = _g(self.doc, "rule_loads", default={})
+        q = _g(rl, "q_max")
+        if not q:
+            self.section("loads", "the results document holds no Q_max derivation")
+            return
+        speed = _g(q, "speed", default={})
+        pitch = _g(q, "pitch", default={})
+        inputs = [
+            ["rule set", f"{q.get('ruleset', '')}: {q.get('document', '')}, {q.get('edition', '')}"],
+            ["clause, status", f"{q.get('clause', '')}; {q.get('status', '')}"],
+            ["ice class, H_ice", f"{q.get('ice_class') or '–'}; H_ice = {num(q.get('H_ice'))} m"],
+            [
+                "propeller",
+                f"{q.get('kind', '')}: D = {num(q.get('D'))} m, d = {num(q.get('d'))} m (hub), P0.7 = "
+                f"{num(q.get('P07'))} m",
+            ],
+            [
+                "speed n",
+                f"{num(q.get('n_rev_per_s'))} rev/s = {num(float(q.get('omega', 0.0)) * RPM)} rpm"
+                + (f"; {speed.get('basis')} ({speed.get('clause')}, {speed.get('status')})" if speed else ""),
+            ],
+        ]
+        if pitch:
+            inputs.append(["pitch", f"{pitch.get('basis')} ({pitch.get('clause')}, {pitch.get('status')})"])
+        inputs += [
+            ["diameter branch", f"{q.get('branch', '')} diameter: {q.get('condition', '')}"],
+            ["coefficient", num(q.get("coefficient"))],
+        ]
+        t_in = self.n.table(
+            "Inputs of the maximum propeller ice torque Q_max.", ["quantity", "value"], inputs, cls="kv"
+        )
+        crow = []
+        for c in _g(rl, "cases", default=[]):
+            mp = _g(c, "milling", default={})
+            sm = _g(c, "summary", default={})
+            alpha = mp.get("alpha_i_deg")
+            if alpha is None and mp.get("alpha_i") is not None:
+                alpha = math.degrees(float(mp["alpha_i"]))
+            crow.append(
+                [
+                    str(c.get("case", mp.get("case", ""))),
+                    num(mp.get("cq")),
+                    num(alpha),
+                    str(mp.get("trains", 1)),
+                    num(mp.get("n_q")),
+                    f"{mp.get('impacts', '–')} ({num(sm.get('nominal_impacts', mp.get('nominal_impacts')))})",
+                    knm(sm.get("peak")),
+                    num(sm.get("peak_over_q_max"), 3),
+                    f"{mp.get('clause', '')} ({mp.get('status', '')})",
+                ]
+            )
+        t_cases = (
+            self.n.table(
+                "Milling sequences of the rule excitation cases: single-blade half-sine impacts "
+                "Cq·Q_max·sin(180°·φ/α_i), blades 360°/Z apart (case 3: a second ice block 360°/(2Z) later), "
+                "linear ramps over the first and the last revolution, N_Q = 2·H_ice revolutions. Impacts: "
+                "pulses applied (the rule's Z·N_Q per block in brackets).",
+                [
+                    "case",
+                    "Cq [-]",
+                    "α_i [deg]",
+                    "ice blocks",
+                    "N_Q [rev]",
+                    "impacts",
+                    "peak [kN·m]",
+                    "peak / Q_max [-]",
+                    "clause (status)",
+                ],
+                crow,
+            )
+            if crow
+            else None
+        )
+        sc = _g(rl, "shortcut")
+        t_short = None
+        if sc and sc.get("components"):
+            srow = [
+                [
+                    r.get("component", ""),
+                    num(r.get("I")),
+                    num(r.get("I_t")),
+                    num(r.get("inertia_ratio"), 3),
+                    knm(r.get("q_emax")),
+                    knm(r.get("q_ice")),
+                    knm(r.get("Q_r")),
+                    knm(r.get("Q_peak_simulated")),
+                    num(r.get("simulated_over_shortcut"), 3),
+                ]
+                for r in sc["components"]
+            ]
+            t_short = self.n.table(
+                f"The rules' no-resonance estimate Q_r = {sc.get('formula', '')} ({sc.get('clause', '')}) "
+                "beside the simulated Q_peak. I: inertia on the prime-mover side of the component, I_t: the "
+                "whole line, both referred to the component's shaft; torques in kN·m.",
+                [
+                    "component",
+                    "I [kg·m²]",
+                    "I_t [kg·m²]",
+                    "I / I_t [-]",
+                    "Q_emax",
+                    "Q_max·I/I_t",
+                    "Q_r (rule)",
+                    "Q_peak (simulated)",
+                    "simulated / Q_r [-]",
+                ],
+                srow,
+            )
+        fb = _g(rl, "F_b")
+        fb_inputs = ""
+        if isinstance(fb, Mapping) and isinstance(fb.get("inputs"), Mapping):
+            units = {"D": "m", "H_ice": "m", "n_rev_per_s": "rev/s", "d": "m", "P07": "m"}
+            names = {"n_rev_per_s": "n"}
+            parts = []
+            for k, v in fb["inputs"].items():
+                text = num(v) if isinstance(v, int | float) and not isinstance(v, bool) else str(v)
+                parts.append(f"{names.get(k, k)} = {text}" + (f" {units[k]}" if k in units else ""))
+            fb_inputs = ", ".join(parts)
+        self.section(
+            "loads",
+            None,
+            q=q,
+            inputs=t_in,
+            cases=t_cases,
+            shortcut=sc,
+            shortcut_table=t_short,
+            resonances=_dedupe_crossings(list(_g(sc or {}, "first_blade_order_resonances", default=[]))),
+            q_emax=_g(rl, "q_emax"),
+            f_b=fb if isinstance(fb, Mapping) else None,
+            f_b_inputs=fb_inputs,
+            bending=_g(rl, "bending"),
+        )
+
+    # ---- excitation ---------------------------------------------------------------------------------
+    def excitation_section(self) -> None:
+        curves = list(_g(self.doc, "excitation_curves", default=[]))
+        if not curves:
+            self.section("excitation", "the results document holds no excitation curves")
+            return
+        q_max = float(_g(self.doc, "rule_loads", "q_max", "value", default=0.0))
+        blades = int(_g(self.model, "propeller", "blades", default=0) or 0)
+        items = []
+        for cv in curves:
+            case = int(cv.get("case", 0))
+            spec = _g(cv, "order_spectrum", default={})
+            items.append(
+                self.n.figure(
+                    figs.excitation_figure(
+                        cv.get("angle_deg", []),
+                        cv.get("torque", []),
+                        spec.get("orders", []),
+                        spec.get("amplitude", []),
+                        q_max,
+                        blades,
+                        case,
+                    ),
+                    f"Ice torque of case {case}",
+                    "Left: total propeller ice torque against propeller angle (all blades summed, ramps "
+                    f"included). Right: its order spectrum over {spec.get('window_revolutions', '–')} "
+                    "revolutions (single-sided amplitude per propeller order, order 0 = mean; dotted: blade "
+                    "orders).",
+                )
+            )
+        self.section("excitation", None, figures=items)
+
+    # ---- sweeps -------------------------------------------------------------------------------------
+    def _joints_at(self, spring: str) -> list[str]:
+        """Names of the Cardan joints whose input or output body is an end of ``spring``."""
+        springs = list(_g(self.model, "springs", default=[]))
+        joints = list(_g(self.model, "joints", default=[]))
+        sp = next((s for s in springs if s.get("name") == spring), None)
+        if sp is None:
+            return []
+        ends = {int(sp.get("a", -1)), int(sp.get("b", -1))}
+        return [
+            j.get("name", "")
+            for j in joints
+            if {int(j.get("input_body", -2)), int(j.get("output_body", -2))} & ends
+        ]
+
+    def _allowables_for(self, spring: str) -> dict[str, list[tuple[float, str]]]:
+        """Torque allowables drawn on a spring's sweep: its own checks and those of the joints at its ends."""
+        out: dict[str, list[tuple[float, str]]] = {"peak": [], "amplitude": []}
+        adjacent = self._joints_at(spring)
+        for c in self.checks:
+            comp = c.get("component")
+            if comp != spring and comp not in adjacent:
+                continue
+            got = torque_allowables(c)
+            if got is None:
+                continue
+            quantity, value = got
+            label = str(c.get("criterion", "")) + (f" ({comp})" if comp != spring else "")
+            out[quantity].append((value, label))
+        return out
+
+    def sweeps_section(self) -> None:
+        springs = self.springs_scan()
+        if not springs or not self.rpm:
+            self.section("sweeps", "the results document holds no scan envelopes")
+            return
+        kinds = list(_g(self.grid, "kinds", default=[]))
+        labels = list(_g(self.grid, "labels", default=[]))
+        rows = []
+        for s in springs:
+            w = s.get("worst") or {}
+            wa = s.get("worst_amplitude") or {}
+            rows.append(
+                [s.get("name", ""), knm(w.get("value")), self.where(w), knm(wa.get("value")), self.where(wa)]
+            )
+        table = self.n.table(
+            "Largest peak torque Q_peak and largest amplitude Q_Amax per component over the whole grid, and "
+            "the grid points where they occur.",
+            ["component", "Q_peak [kN·m]", "grid point of Q_peak", "Q_Amax [kN·m]", "grid point of Q_Amax"],
+            rows,
+        )
+        items = []
+        for s in springs:
+            name = s.get("name", "")
+            allow = self._allowables_for(name)
+            panels = [
+                {"values": s.get("peak"), "ylabel": "Q_peak = max |T| [kN·m]", "allowables": allow["peak"]},
+                {
+                    "values": s.get("amplitude"),
+                    "ylabel": "Q_A = (max − min)/2 [kN·m]",
+                    "allowables": allow["amplitude"],
+                },
+            ]
+            if allow["peak"] or allow["amplitude"]:
+                tail = (
+                    "Dashed: the allowable of each torque check of the component (and of a Cardan joint at "
+                    "its ends), expressed as a torque."
+                )
+            else:
+                tail = (
+                    "No allowable line: no check of this component is a torque limit (see section "
+                    f"{SECTION_NUMBER['checks']})."
+                )
+            items.append(
+                self.n.figure(
+                    figs.speed_sweep_figure(self.rpm, self.cases, self.betas, panels, name, kinds, labels),
+                    f"Speed sweep of {name}",
+                    "Largest |torque| (top) and largest torque amplitude (bottom) over the ice sequence, "
+                    "each the maximum "
+                    "over the start phases, against propeller speed; mean torques included. " + tail,
+                )
+            )
+        joint_figs = []
+        for j in self.joints_scan():
+            joint_figs.append(
+                self.n.figure(
+                    figs.inclination_envelope_figure(
+                        self.rpm,
+                        self.cases,
+                        self.betas,
+                        j.get("beta_max_deg"),
+                        j.get("beta_min_deg"),
+                        j.get("name", ""),
+                        kinds,
+                        labels,
+                    ),
+                    f"Inclination range of {j.get('name', '')}",
+                    "Largest (▲) and smallest (▼) inclination β during the ice sequence, over the start "
+                    "phases, against propeller speed; grey lines: the design values β0.",
+                )
+            )
+        joints_omitted = (
+            None
+            if joint_figs
+            else (
+                "No inclination envelopes: the line has no Cardan joint whose inclination moves (no joint "
+                "with inclination mode dynamic)."
+            )
+        )
+        speed_fig = None
+        pmin = _g(self.scan, "prop_speed_min_rpm")
+        if pmin:
+            speed_fig = self.n.figure(
+                figs.speed_sweep_figure(
+                    self.rpm,
+                    self.cases,
+                    self.betas,
+                    [{"values": pmin, "ylabel": "lowest propeller speed [rpm]", "scale": 1.0}],
+                    "lowest propeller speed during the ice sequence",
+                    kinds,
+                    labels,
+                ),
+                "Speed drop",
+                "Lowest propeller speed during the ice sequence against the speed before it; 0 rpm: the "
+                "propeller stalled (the rules then take the largest torque of the speed drop, FSICR 2017 "
+                "605.6(4), UR I3 Rev.2 305.6(3)).",
+            )
+        self.section(
+            "sweeps",
+            None,
+            figures=items,
+            table=table,
+            joint_figures=joint_figs,
+            joints_omitted=joints_omitted,
+            speed_figure=speed_fig,
+        )
+
+    # ---- phase --------------------------------------------------------------------------------------
+    def phase_section(self) -> None:
+        springs = self.springs_scan()
+        phases = [float(p) for p in _g(self.grid, "phases_deg", default=[])]
+        if not springs or not phases:
+            self.section("phase", "the results document holds no phase curves")
+            return
+        if len(phases) < 2:
+            self.section("phase", "only one ice start phase was scanned, so there is no phase curve")
+            return
+        items = []
+        for s in springs:
+            curves = s.get("phase_curves")
+            k = s.get("phase_curves_speed_index")
+            if not curves or k is None or not (0 <= int(k) < len(self.rpm)):
+                continue
+            sp = self.rpm[int(k)]
+            name = s.get("name", "")
+            items.append(
+                self.n.figure(
+                    figs.dangerous_phase_figure(
+                        phases,
+                        self.cases,
+                        self.betas,
+                        curves,
+                        f"{name} at {fixed(sp, 1)} rpm (its worst speed)",
+                    ),
+                    f"Dangerous phase of {name}",
+                    f"Peak |torque| against the ice start phase φ0 at {fixed(sp, 1)} rpm, per case"
+                    + (" and inclination" if self.has_joints else "")
+                    + "; top: the peak values, bottom: each curve relative to its mean over the phases; "
+                    "▼ marks the dangerous phase of each curve. " + self._phase_reference(),
+                )
+            )
+        if not items:
+            self.section("phase", "the results document holds no phase curves (no grid point completed)")
+            return
+        self.section("phase", None, figures=items, step=phases[1] - phases[0], count=len(phases))
+
+    def _phase_reference(self) -> str:
+        """What the ice start phase is measured from, for this line (DESIGN §4)."""
+        pm = _g(self.model, "prime_mover", default={})
+        if self.has_joints:
+            return (
+                "φ0 is measured from θ1 = 0 of the joint's input yoke (the yoke in the plane of the two "
+                "shafts)."
+            )
+        if pm.get("harmonics"):
+            return "φ0 is measured against the crank angle of the prime mover's excitation harmonics."
+        return (
+            "The line has no Cardan joint and no prime-mover harmonics: no term of the model depends on the "
+            "angle at which the ice starts, so the curves are expected to be flat."
+        )
+
+    # ---- histories ----------------------------------------------------------------------------------
+    def histories_section(self) -> None:
+        hist = list(_g(self.post, "histories", default=[]))
+        if not hist:
+            self.section(
+                "histories",
+                "the results document holds no recomputed histories (the post-analyses were not run)",
+            )
+            return
+        items = []
+        for h in hist:
+            comps = [str(c) for c in h.get("components", [])]
+            beta_note = "; bottom: inclination β of every moving joint" if h.get("beta_deg") else ""
+            items.append(
+                self.n.figure(
+                    figs.time_history_figure(h, comps),
+                    f"Worst case of {', '.join(comps)}",
+                    f"At {self.where(h)}. Top: torque of every spring (bold: the component(s) whose largest "
+                    "|torque| this is), the ice torque (drawn negative: it loads the propeller) and the "
+                    f"prime-mover torque; middle: propeller and prime-mover speed{beta_note}.",
+                )
+            )
+        no_beta = (
+            None
+            if any(h.get("beta_deg") for h in hist)
+            else (
+                "The histories have no inclination panel: the line has no Cardan joint whose inclination "
+                "moves."
+            )
+        )
+        self.section("histories", None, figures=items, no_beta=no_beta)
+
+    # ---- bands --------------------------------------------------------------------------------------
+    def bands_section(self) -> None:
+        bands = _g(self.post, "band_amplitudes", default={})
+        if not bands or not any(bands.values()):
+            self.section(
+                "bands", "the results document holds no band amplitudes (the post-analyses were not run)"
+            )
+            return
+        edges = _g(self.post, "bands_hz")
+        if edges:
+            labels = [f"{num(lo)}–{num(hi)} Hz" if hi is not None else f"> {num(lo)} Hz" for lo, hi in edges]
+        else:
+            labels = list(BAND_LABELS_DEFAULT)
+        betas = {round(float(e.get("beta0_deg", 0.0)), 9) for entries in bands.values() for e in entries}
+        several = len(betas) > 1
+        rows = []
+        for name, entries in bands.items():
+            for e in sorted(entries, key=lambda r: float(r.get("beta0_deg", 0.0))):
+                point = {k: e.get(k) for k in ("case", "speed_rpm", "phase_deg")}
+                lead = [name, num(e.get("beta0_deg"), 3)] if several else [name]
+                rows.append([*lead, self.where(point), *[knm(a) for a in e.get("amplitudes", [])]])
+        head = (
+            ["component", "β0 [deg]", "worst point at this β0"] if several else ["component", "worst point"]
+        )
+        table = self.n.table(
+            "Peak torque amplitude per frequency band at each component's worst point"
+            + (" for each inclination" if several else "")
+            + " (zero-phase 4th-order Butterworth band filters of the recomputed history, mean removed); "
+            "kN·m.",
+            [*head, *labels],
+            rows,
+        )
+        if several:
+            title = "Band amplitudes against inclination"
+            caption = (
+                f"Per component, the band amplitudes of Table {table.number} against β0 (logarithmic axis)."
+            )
+        else:
+            title = "Band amplitudes per component"
+            caption = f"The band amplitudes of Table {table.number} (logarithmic axis); " + (
+                "one inclination was scanned."
+                if self.has_joints
+                else "the line has no Cardan joint, so there is no inclination to plot them against."
+            )
+        fig = self.n.figure(figs.band_amplitude_figure(bands, labels), title, caption)
+        self.section("bands", None, table=table, figure=fig, labels=labels, several=several)
+
+    # ---- checks -------------------------------------------------------------------------------------
+    def checks_section(self) -> None:
+        if not self.checks:
+            self.section("checks", "the results document holds no checks")
+            return
+        cards = []
+        for c in self.checks:
+            det = dict(c.get("details") or {})
+            rows: list[list[Any]] = [
+                ["criterion", c.get("criterion", "")],
+                ["formula", c.get("formula") or "–"],
+                ["rule set, clause", f"{c.get('rule_set', '')}, {c.get('clause', '')}"],
+                ["status of the rule text", cell(c.get("status", ""), status_cls(c.get("status")))],
+                ["demand", quantity_text(c.get("demand"), c.get("unit", ""))],
+                ["capacity", quantity_text(c.get("capacity"), c.get("unit", ""))],
+                ["utilisation, margin", f"{pct(c.get('utilisation'))}; margin {pct(c.get('margin'))}"],
+                ["worst grid point", self.where(c.get("worst"))],
+            ]
+            allow = torque_allowables(c)
+            if allow is not None and c.get("unit") != "N*m":
+                rows.append(
+                    [
+                        "allowable as a torque",
+                        f"{knm(allow[1])} kN·m = {'Q_peak' if allow[0] == 'peak' else 'Q_Amax'} / "
+                        "utilisation (the stress is proportional to the torque)",
+                    ]
+                )
+            for key, label in (
+                ("Q_peak", "Q_peak of the component"),
+                ("Q_Amax", "Q_Amax of the component"),
+                ("shortcut_Q_r", "the rules' no-resonance estimate Q_r"),
+            ):
+                if det.get(key) is not None:
+                    rows.append([label, f"{knm(det[key])} kN·m"])
+            if det.get("spring") and det.get("spring") != c.get("component"):
+                rows.append(["torque taken from", str(det["spring"])])
+            for key in ("T_rated", "T_peak", "T_Kmax", "T_KN"):
+                if det.get(key) is not None:
+                    rows.append([key, f"{knm(det[key])} kN·m"])
+            for key in ("C_K", "C_D", "alpha_t", "n_ice", "blades", "section"):
+                if det.get(key) is not None:
+                    rows.append([key, num(det[key]) if not isinstance(det[key], str) else det[key]])
+            if det.get("sigma_B") is not None:
+                rows.append(["σ_B used", f"{num(float(det['sigma_B']) / 1e6)} MPa"])
+            if c.get("note"):
+                rows.append(["note", c["note"]])
+            fig = None
+            per = det.get("per_speed")
+            if per:
+                fig = self.n.figure(
+                    figs.m68_figure(per, c.get("component", "")),
+                    f"Torsional vibration stress of {c.get('component', '')}",
+                    "Steady vibratory shear stress before the ice (largest over the inclinations) against "
+                    "the UR M68 limit τ_C(λ) for continuous operation, λ = n / n_MCR, at every scanned "
+                    "speed.",
+                )
+            cards.append(
+                {
+                    "id": c.get("id", ""),
+                    "component": c.get("component", ""),
+                    "passed": bool(c.get("passed")),
+                    "class_rule": bool(c.get("class_rule", True)),
+                    "rows": rows,
+                    "figure": fig,
+                }
+            )
+        self.section("checks", None, cards=cards)
+
+    # ---- solver -------------------------------------------------------------------------------------
+    def solver_section(self) -> None:
+        settings = _g(self.scan, "settings", default={})
+        conv = _g(self.post, "convergence", default={})
+        if not settings and not conv:
+            self.section("solver", "the results document holds no solver settings")
+            return
+        dts = _flat_numbers(_g(self.scan, "dt"))
+        f_max = _g(self.scan, "f_max_hz") or conv.get("f_max_hz")
+        if dts and min(dts) != max(dts):
+            dt_text = f"{sci(min(dts), 3)} … {sci(max(dts), 3)} s"
+        else:
+            dt_text = f"{sci(dts[0], 3)} s" if dts else "–"
+        if f_max:
+            dt_text += (
+                f" (automatic: from the highest retained natural frequency, {num(f_max)} Hz, and the pulses)"
+            )
+        rows = [
+            [
+                "integrator",
+                "Newmark average acceleration (γ = 1/2, β_N = 1/4), full Newton iteration per step",
+            ],
+            ["time step Δt", dt_text],
+            [
+                "torsion–inclination coupling",
+                f"{settings.get('coupling', '–')}; tolerance |Δβ| ≤ {sci(settings.get('coupling_tol'))}·|β|, "
+                f"at most {settings.get('max_coupling', '–')} passes per step",
+            ],
+            [
+                "Newton tolerances",
+                f"increment {sci(settings.get('tol_q'))} rad, residual {sci(settings.get('tol_r'))} × "
+                f"{knm(settings.get('torque_scale'))} kN·m, at most {settings.get('max_newton', '–')} "
+                "iterations",
+            ],
+            [
+                "steady state",
+                f"{num(settings.get('settle_revolutions'))} revolutions before the ice; decay tail of "
+                f"{num(settings.get('tail_revolutions'))} revolution(s) after it",
+            ],
+        ]
+        run = _g(self.scan, "run", default={}) or {}
+        if run:
+            rows.append(
+                [
+                    "run",
+                    f"{run.get('units', '–')} grid points ({run.get('computed', '–')} computed, "
+                    f"{run.get('cached', 0)} from the cache); executor {run.get('executor', '–')}, "
+                    f"{run.get('workers', '–')} worker(s), {num(run.get('wall_seconds'), 3)} s",
+                ]
+            )
+        if conv:
+            rows += [
+                [
+                    "periodicity before the ice",
+                    "largest relative change over the last steady revolution: "
+                    f"{sci(conv.get('periodicity_max'))}",
+                ],
+                ["Newton iterations", f"{num(conv.get('newton_per_step_mean'), 3)} per step on average"],
+                [
+                    "coupling passes",
+                    "none: the monolithic Newton iteration solves torsion and inclination together"
+                    if settings.get("coupling") == "monolithic"
+                    else f"at most {conv.get('coupling_iterations_max', '–')} per step",
+                ],
+                [
+                    "histories against the scan",
+                    "the recomputed worst-case peaks differ from the scanned ones by at most "
+                    f"{sci(conv.get('history_vs_scan_max_relative'))} (relative)",
+                ],
+            ]
+        t_set = self.n.table("Solver settings and run statistics.", ["item", "value"], rows, cls="kv")
+        dth = list(conv.get("dt_halving", []) or [])
+        t_dt = (
+            self.n.table(
+                "Time-step check: the worst points rerun at Δt/2; relative change of the peak torque.",
+                [
+                    "components",
+                    "grid point",
+                    "Δt [s]",
+                    "peak [kN·m]",
+                    "peak at Δt/2 [kN·m]",
+                    "relative change",
+                ],
+                [
+                    [
+                        ", ".join(r.get("components", [])),
+                        self.where(r),
+                        sci(r.get("dt"), 3),
+                        knm(r.get("peak"), 6),
+                        knm(r.get("peak_half_dt"), 6),
+                        sci(r.get("relative_change")),
+                    ]
+                    for r in dth
+                ],
+            )
+            if dth
+            else None
+        )
+        cpl = list(conv.get("coupling", []) or [])
+        t_cp = (
+            self.n.table(
+                "Coupling check: the worst points rerun with the other coupling scheme at the same "
+                "tolerance, and staggered at the loose tolerance 1e-6; relative change of the peak torque.",
+                [
+                    "components",
+                    "grid point",
+                    "scheme",
+                    "tolerance",
+                    "peak [kN·m]",
+                    "peak rerun [kN·m]",
+                    "relative change",
+                ],
+                [
+                    [
+                        ", ".join(r.get("components", [])),
+                        self.where(r),
+                        r.get("scheme", ""),
+                        sci(r.get("tolerance")),
+                        knm(r.get("peak"), 6),
+                        knm(r.get("peak_other"), 6),
+                        sci(r.get("relative_change")),
+                    ]
+                    for r in cpl
+                ],
+            )
+            if cpl
+            else None
+        )
+        if cpl:
+            cp_omitted = None
+        elif not self.joints_scan() and _g(self.doc, "post"):
+            cp_omitted = (
+                "No coupling check: no joint inclination moves, so there is no torsion–inclination iteration "
+                "to check."
+            )
+        else:
+            cp_omitted = "No coupling check in the results document (the post-analyses were not run)."
+        dt_omitted = (
+            None if dth else "No time-step check in the results document (the post-analyses were not run)."
+        )
+        failures = list(_g(self.scan, "failures", default=[]) or [])
+        t_fail = (
+            self.n.table(
+                "Grid points that failed (their slots are absent from every envelope).",
+                ["case", "speed [rpm]", "β0 [deg]", "kind", "message"],
+                [
+                    [
+                        str(f.get("case")),
+                        fixed(f.get("speed_rpm"), 1),
+                        num(f.get("beta0_deg"), 3),
+                        f.get("kind", ""),
+                        f.get("message", ""),
+                    ]
+                    for f in failures
+                ],
+            )
+            if failures
+            else None
+        )
+        self.section(
+            "solver",
+            None,
+            settings=t_set,
+            dt=t_dt,
+            coupling=t_cp,
+            coupling_omitted=cp_omitted,
+            dt_omitted=dt_omitted,
+            failures=t_fail,
+            notes=list(_g(self.scan, "notes", default=[]) or []),
+        )
+
+    # ---- assumptions --------------------------------------------------------------------------------
+    def assumptions_section(self) -> None:
+        statuses: list[tuple[str, str, str]] = []
+        rl = _g(self.doc, "rule_loads", default={})
+        for label, item in (("Q_max", _g(rl, "q_max")), ("F_b", _g(rl, "F_b")), ("Q_emax", _g(rl, "q_emax"))):
+            if isinstance(item, Mapping) and str(item.get("status", "VERIFIED")).upper() != "VERIFIED":
+                statuses.append((label, str(item.get("clause", "")), str(item.get("status", ""))))
+        for c in _g(rl, "cases", default=[]):
+            mp = _g(c, "milling", default={})
+            if mp and str(mp.get("status", "VERIFIED")).upper() != "VERIFIED":
+                statuses.append(
+                    (f"milling sequence, case {c.get('case')}", mp.get("clause", ""), mp.get("status", ""))
+                )
+        for c in self.checks:
+            if str(c.get("status", "")).upper() != "VERIFIED":
+                statuses.append((str(c.get("id", "")), str(c.get("clause", "")), str(c.get("status", ""))))
+        joints = list(_g(self.model, "joints", default=[]))
+        self.section(
+            "assumptions",
+            None,
+            statuses=statuses,
+            has_joints=bool(joints),
+            dynamic=[j.get("name", "") for j in joints if j.get("dynamic")],
+            quick=bool(_g(self.scan, "quick", default=False)),
+            rules=_g(self.doc, "vessel", "rules", default=""),
+            bending=_g(rl, "bending"),
+        )
+
+    # ---- input echo ---------------------------------------------------------------------------------
+    def input_section(self) -> None:
+        inp = _g(self.doc, "input", default={})
+        text = inp.get("text")
+        if not text:
+            self.section("input", "the results document holds no copy of the input file")
+            return
+        self.section(
+            "input",
+            None,
+            text=text,
+            file=inp.get("file"),
+            sha256=inp.get("sha256"),
+            lines=len(str(text).splitlines()),
+            warnings=list(inp.get("warnings", []) or []),
+        )
+
+
+def build_context(doc: Mapping[str, Any], environ: Mapping[str, str] | None = None) -> dict[str, Any]:
+    """The template context of a results document (see :class:`DossierBuilder`)."""
+    return DossierBuilder(doc, environ).build()

@@ -1,0 +1,677 @@
+"""Dossier figures drawn from the results document (DESIGN §7; docs/dossier.md).
+
+Each function takes plain data of the results document (docs/results-contract.md) and returns a
+matplotlib ``Figure`` built with the object API (no pyplot, so no global state and any backend,
+Agg included). Figures that a result object already draws (mode shapes, Campbell diagram) are made
+by that object's own plot method in :mod:`shaftcheck.report.context`; the ones here cover the rest.
+
+Units: torque in kN*m, speed in rpm (1/min), angles in degrees, time in s, frequency in Hz; every
+axis says its unit. Colours and line styles are fixed per case (C0..C3) and per inclination
+(solid, dashed, dotted, ...), so that one case reads the same in every figure.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from matplotlib.figure import Figure
+
+FIG_WIDTH = 7.0  # in; the A4 text column is 170 mm = 6.7 in, the figure is scaled to fit
+_CASE_COLOURS = ("C0", "C1", "C2", "C3", "C4", "C5")
+_BETA_STYLES = ("-", "--", ":", "-.", (0, (5, 1, 1, 1)), (0, (1, 1)))
+
+
+def case_colour(case: int) -> str:
+    """Matplotlib colour of excitation case ``case`` (1-based)."""
+    return _CASE_COLOURS[(int(case) - 1) % len(_CASE_COLOURS)]
+
+
+def beta_style(index: int) -> Any:
+    """Line style of the ``index``-th scanned inclination."""
+    return _BETA_STYLES[index % len(_BETA_STYLES)]
+
+
+def _finish(ax: Any, legend: bool = True, ncol: int = 1) -> None:
+    ax.grid(True, alpha=0.3, lw=0.5)
+    if legend and ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=6.5, ncol=ncol, loc="best", framealpha=0.85)
+
+
+def _legend_below(fig: Figure, axes: Sequence[Any], ncol: int = 4) -> None:
+    """One legend for the whole figure, below the axes (never over a curve); duplicate labels once."""
+    handles: list[Any] = []
+    labels: list[str] = []
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            if lab not in labels and not lab.startswith("_"):
+                handles.append(h)
+                labels.append(lab)
+    if handles:
+        fig.legend(
+            handles,
+            labels,
+            loc="outside lower center",
+            ncol=min(ncol, len(labels)),
+            fontsize=6.5,
+            frameon=False,
+        )
+
+
+def _legend_right(ax: Any) -> None:
+    """Legend to the right of the axes (outside the plotting area)."""
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(
+            fontsize=6.3, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, frameon=False
+        )
+
+
+def _flat(values: Any) -> list[Any]:
+    """The leaves of a nested list (None kept)."""
+    if isinstance(values, list | tuple):
+        return [x for v in values for x in _flat(v)]
+    return [values]
+
+
+def _nan_list(values: Sequence[Any] | None) -> np.ndarray:
+    """Float array of ``values`` with None (an absent, failed grid point) as NaN (a gap in the line)."""
+    if values is None:
+        return np.zeros(0)
+    return np.array([np.nan if v is None else float(v) for v in values], dtype=float)
+
+
+# --------------------------------------------------------------------------------------------------
+# line schematic
+
+
+def _zigzag(x0: float, x1: float, y: float, h: float, n: int = 6) -> tuple[np.ndarray, np.ndarray]:
+    """Points of a spring symbol between x0 and x1 on the axis y (n teeth of height h)."""
+    lead = 0.18 * (x1 - x0)
+    xs = [x0, x0 + lead]
+    ys = [y, y]
+    span = (x1 - x0) - 2 * lead
+    for k in range(2 * n):
+        xs.append(x0 + lead + span * (k + 0.5) / (2 * n))
+        ys.append(y + (h if k % 2 == 0 else -h))
+    xs += [x1 - lead, x1]
+    ys += [y, y]
+    return np.array(xs), np.array(ys)
+
+
+def _short(text: str, width: int = 22) -> str:
+    return text if len(text) <= width else text[: width - 1] + "…"
+
+
+def line_schematic(model: Mapping[str, Any]) -> Figure:
+    """Schematic of the mass-elastic line: inertias as blocks, springs and couplings as zigzags,
+    Cardan joints with their inclination, gear stages with their ratio.
+
+    Parameters
+    ----------
+    model : mapping
+        The ``model`` part of the results document: ``bodies`` (name, J [kg*m^2], kind, source,
+        ratio, joint), ``springs`` (name, kind, a, b, k [N*m/rad]), ``joints`` (name, beta0 [rad],
+        dynamic), ``prime_mover`` (body, kind) and ``propeller`` (body).
+
+    Block heights grow with the fourth root of J (so a 5000:1 range stays readable); the shaft axis
+    kinks at every Cardan joint by three times its inclination (exaggerated for legibility). Bodies
+    are numbered 1..n and springs k1..km in line order, as in the data tables.
+    """
+    bodies = list(model.get("bodies", []))
+    springs = list(model.get("springs", []))
+    joints = list(model.get("joints", []))
+    pm = int(model.get("prime_mover", {}).get("body", 0))
+    prop = int(model.get("propeller", {}).get("body", len(bodies) - 1))
+    n = len(bodies)
+    pitch = 1.0
+    fig = Figure(figsize=(FIG_WIDTH, 2.9))
+    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
+    ax.set_axis_off()
+    js = [max(float(b.get("J", 0.0)), 1e-9) for b in bodies]
+    jmax = max(js) if js else 1.0
+    heights = [0.16 + 0.34 * (j / jmax) ** 0.25 for j in js]
+    # axis position of each body: the line turns at every Cardan joint (Z pairs turn back)
+    xs = [0.0] * n
+    ys = [0.0] * n
+    slope = 0.0
+    for i in range(1, n):
+        b = bodies[i]
+        if b.get("kind") == "cardan" and 0 <= int(b.get("joint", -1)) < len(joints):
+            jt = joints[int(b["joint"])]
+            beta = float(jt.get("beta0", 0.0))
+            turn = min(3.0 * beta, math.radians(20.0))
+            pair = int(jt.get("pair", -1))
+            second_of_pair = 0 <= pair < int(b["joint"])
+            slope = 0.0 if (second_of_pair and jt.get("arrangement", "Z") == "Z") else -turn
+            if second_of_pair and jt.get("arrangement", "Z") == "W":
+                slope = -2 * turn
+        xs[i] = xs[i - 1] + pitch * math.cos(slope)
+        ys[i] = ys[i - 1] + pitch * math.sin(slope)
+    links: dict[int, dict[str, Any]] = {}
+    for k, s in enumerate(springs):
+        links[int(s["b"])] = {"type": "spring", "index": k, "spring": s}
+    for i, b in enumerate(bodies):
+        if b.get("kind") == "cardan":
+            links[i] = {"type": "cardan", "joint": joints[int(b["joint"])] if joints else {}}
+        elif b.get("kind") == "gear":
+            links[i] = {"type": "gear", "ratio": float(b.get("ratio", 1.0))}
+    w = 0.30
+    for i in range(1, n):
+        link = links.get(i)
+        x0, y0, x1, y1 = xs[i - 1], ys[i - 1], xs[i], ys[i]
+        ax0 = x0 + w / 2
+        ax1 = x1 - w / 2
+        if link is None:
+            ax.plot([ax0, ax1], [y0, y1], color="k", lw=1.0)
+            continue
+        if link["type"] == "spring":
+            s = link["spring"]
+            colour = "#1f5fa8" if s.get("kind") in ("coupling", "clutch") else "k"
+            zx, zy = _zigzag(0.0, ax1 - ax0, 0.0, 0.06)
+            ang = math.atan2(y1 - y0, x1 - x0)
+            px = ax0 + zx * math.cos(ang) - zy * math.sin(ang)
+            py = y0 + zx * math.sin(ang) + zy * math.cos(ang)
+            ax.plot(px, py, color=colour, lw=1.0)
+            mx, my = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+            label = f"k{link['index'] + 1}"
+            if s.get("kind") in ("coupling", "clutch"):
+                label += " (coupling)" if s.get("kind") == "coupling" else " (clutch)"
+            ax.text(mx, my + 0.13, label, ha="center", va="bottom", fontsize=6.5, color=colour)
+        elif link["type"] == "cardan":
+            jt = link["joint"]
+            mx, my = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+            ax.plot([ax0, mx], [y0, my], color="k", lw=1.6)
+            ax.plot([mx, ax1], [my, y1], color="k", lw=1.6)
+            ax.plot([mx], [my], marker="o", ms=7, mfc="white", mec="#b02020", mew=1.4)
+            ax.plot([mx], [my], marker="x", ms=4, mec="#b02020", mew=1.0)
+            beta_deg = math.degrees(float(jt.get("beta0", 0.0)))
+            mode = "β moves" if jt.get("dynamic") else "β fixed"
+            ax.text(
+                mx,
+                max(y0, y1) + 0.16,
+                f"{_short(str(jt.get('name', '')), 12)}\nβ0 = {beta_deg:.3g}°, {mode}",
+                ha="center",
+                va="bottom",
+                fontsize=6.3,
+                color="#b02020",
+                linespacing=1.1,
+                zorder=5,
+            )
+        else:  # gear
+            mx, my = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+            ax.plot([ax0, mx - 0.075], [y0, y0], color="k", lw=1.0)
+            ax.plot([mx + 0.075, ax1], [y1, y1], color="k", lw=1.0)
+            ax.add_patch(_circle((mx, my), 0.075, "#6a4c93"))
+            ax.add_patch(_circle((mx, my + 0.075 + 0.045), 0.045, "#6a4c93"))
+            ax.text(
+                mx,
+                my + 0.2,
+                f"gear i = {link['ratio']:.4g}",
+                ha="center",
+                va="bottom",
+                fontsize=6.3,
+                color="#6a4c93",
+            )
+    from matplotlib.patches import Rectangle
+
+    for i, b in enumerate(bodies):
+        h = heights[i]
+        face = "#d9d9d9"
+        if i == pm:
+            face = "#f2c879"
+        elif i == prop:
+            face = "#9fd0e8"
+        ax.add_patch(Rectangle((xs[i] - w / 2, ys[i] - h / 2), w, h, fc=face, ec="k", lw=0.8, zorder=3))
+        ax.text(xs[i], ys[i], str(i + 1), ha="center", va="center", fontsize=7, zorder=4, fontweight="bold")
+        role = (
+            " (prime mover)"
+            if i == pm
+            else (" (propeller)" if i == prop and "propeller" not in str(b.get("name", "")).lower() else "")
+        )
+        ax.text(
+            xs[i],
+            ys[i] - h / 2 - 0.05,
+            _short(str(b.get("name", "")), 24) + role,
+            ha="right",
+            va="top",
+            rotation=35,
+            rotation_mode="anchor",
+            fontsize=6.3,
+        )
+    lo_y = (min(ys) if ys else 0.0) - 1.05
+    hi_y = (max(ys) if ys else 0.0) + 0.62
+    lo_x, hi_x = -0.95, (max(xs) if xs else 0.0) + 0.5
+    ax.set_xlim(lo_x, hi_x)
+    ax.set_ylim(lo_y, hi_y)
+    # equal scale in x and y: the figure height follows the drawing
+    fig.set_size_inches(FIG_WIDTH, max(1.6, FIG_WIDTH * (hi_y - lo_y) / (hi_x - lo_x)))
+    return fig
+
+
+def _circle(xy: tuple[float, float], r: float, colour: str) -> Any:
+    from matplotlib.patches import Circle
+
+    return Circle(xy, r, fc="white", ec=colour, lw=1.0, zorder=2)
+
+
+# --------------------------------------------------------------------------------------------------
+# excitation
+
+
+def excitation_figure(
+    phi_deg: Sequence[float],
+    torque: Sequence[float],
+    orders: Sequence[float],
+    amplitude: Sequence[float],
+    q_max: float,
+    blades: int,
+    case: int,
+) -> Figure:
+    """Ice torque of one rule case against propeller angle (left) and its order spectrum (right).
+
+    Parameters
+    ----------
+    phi_deg : propeller angle from the first impact [deg]
+    torque : total ice torque of the sequence [N*m] (all blades, ramps included)
+    orders : propeller orders of the spectrum [-] (multiples of the propeller speed)
+    amplitude : single-sided amplitude per order [N*m] (order 0: the mean)
+    q_max : rule Q_max [N*m], drawn as a reference line
+    blades : number of blades Z (blade orders kZ are marked; orders up to 4Z + 2 are drawn)
+    case : rule excitation case number (1..4)
+    """
+    fig = Figure(figsize=(FIG_WIDTH, 2.7), layout="constrained")
+    a1, a2 = fig.subplots(1, 2, width_ratios=(1.6, 1.0))
+    colour = case_colour(case)
+    phi = np.asarray(phi_deg, dtype=float)
+    a1.plot(phi, np.asarray(torque, dtype=float) / 1e3, color=colour, lw=1.0)
+    a1.axhline(q_max / 1e3, color="k", ls="--", lw=0.8)
+    a1.text(
+        0.99,
+        q_max / 1e3,
+        f"Q_max = {q_max / 1e3:.4g} kN·m",
+        transform=a1.get_yaxis_transform(),
+        ha="right",
+        va="bottom",
+        fontsize=6.5,
+    )
+    a1.set_xlabel("propeller angle from the first impact φ [deg]")
+    a1.set_ylabel("ice torque [kN·m]")
+    if phi.size:
+        a1.set_xlim(0.0, float(phi[-1]))
+        a1.set_xticks(np.arange(0.0, float(phi[-1]) + 1.0, 180.0))
+    a1.set_ylim(0.0, 1.15 * q_max / 1e3 if q_max > 0 else None)
+    a1.set_title(f"case {case}", loc="left")
+    _finish(a1, legend=False)
+    o = np.asarray(orders, dtype=float)
+    a = np.asarray(amplitude, dtype=float) / 1e3
+    if o.size:
+        o_top = min(float(o[-1]), 4.0 * blades + 2.0) if blades > 0 else float(o[-1])
+        keep = o <= o_top
+        a2.vlines(o[keep], 0.0, a[keep], color=colour, lw=0.9)
+        top = float(np.max(a[keep])) if np.any(keep) else 1.0
+        for k in range(1, 5):
+            if blades <= 0 or k * blades > o_top:
+                break
+            a2.axvline(k * blades, color="0.5", ls=":", lw=0.7)
+            a2.text(
+                k * blades,
+                1.02 * top,
+                f"{'' if k == 1 else k}Z",
+                ha="center",
+                va="bottom",
+                fontsize=6.5,
+                color="0.35",
+            )
+        a2.set_xlim(-0.5, o_top + 0.5)
+        a2.set_ylim(0.0, 1.12 * top if top > 0 else 1.0)
+    a2.set_xlabel("propeller order [-]")
+    a2.set_ylabel("amplitude [kN·m]")
+    _finish(a2, legend=False)
+    return fig
+
+
+# --------------------------------------------------------------------------------------------------
+# scan: speed sweeps, dangerous phase, inclination envelopes
+
+
+def _sorted_speeds(rpm: Sequence[float]) -> np.ndarray:
+    return np.argsort(np.asarray(rpm, dtype=float), kind="stable")
+
+
+def _speed_marks(ax: Any, rpm: Sequence[float], kinds: Sequence[str], labels: Sequence[str]) -> None:
+    """Thin vertical lines at MCR, bollard and 105 % MCR, labelled at the top of the axes."""
+    seen: set[str] = set()
+    for r, k, lab in zip(rpm, kinds, labels, strict=False):
+        if k not in ("mcr", "bollard", "105%") or k in seen:
+            continue
+        seen.add(k)
+        ax.axvline(float(r), color="0.55", ls=":", lw=0.8)
+        ax.text(
+            float(r),
+            0.03,
+            f"{lab} ",
+            transform=ax.get_xaxis_transform(),
+            rotation=90,
+            ha="right",
+            va="bottom",
+            fontsize=6,
+            color="0.35",
+        )
+
+
+def speed_sweep_figure(
+    rpm: Sequence[float],
+    cases: Sequence[int],
+    betas_deg: Sequence[float],
+    panels: Sequence[Mapping[str, Any]],
+    title: str,
+    kinds: Sequence[str] = (),
+    labels: Sequence[str] = (),
+) -> Figure:
+    """Scanned quantities against propeller speed, one line per case (colour) and inclination (style).
+
+    Parameters
+    ----------
+    rpm : propeller speeds of the grid [rpm] (any order; drawn sorted)
+    cases : rule case numbers, in the order of the first index of the values
+    betas_deg : scanned inclinations beta0 [deg], the third index of the values
+    panels : one mapping per stacked panel: ``values`` [case][speed][beta] (None: a failed point,
+        drawn as a gap), ``ylabel`` with the plotted unit, ``scale`` from the values to that unit
+        (default 1e-3: N*m -> kN*m), ``allowables``: list of (value, label) in the unit of the values,
+        drawn as horizontal lines
+    title : title of the first panel
+    kinds, labels : speed kinds and labels of the grid ('mcr', 'bollard', '105%' are marked)
+    """
+    fig = Figure(figsize=(FIG_WIDTH, 0.4 + 2.35 * len(panels)), layout="constrained")
+    axes = fig.subplots(len(panels), 1, sharex=True, squeeze=False)[:, 0]
+    order = _sorted_speeds(rpm)
+    x = np.asarray(rpm, dtype=float)[order]
+    for ax, panel in zip(axes, panels, strict=True):
+        values = panel["values"]
+        scale = float(panel.get("scale", 1e-3))
+        for c, case in enumerate(cases):
+            for b, beta in enumerate(betas_deg):
+                y = _nan_list([values[c][s][b] for s in range(len(rpm))])[order] * scale
+                lab = f"case {case}" + (f", β0 = {beta:.3g}°" if len(betas_deg) > 1 else "")
+                ax.plot(x, y, color=case_colour(case), ls=beta_style(b), marker=".", ms=3, lw=1.0, label=lab)
+        finite = _nan_list(_flat(values)) * scale
+        top = float(np.nanmax(finite)) if np.any(np.isfinite(finite)) else 0.0
+        for k, (value, lab) in enumerate(panel.get("allowables", ())):
+            ax.axhline(
+                value * scale, color=("#b02020", "#7a1f5c", "#444444")[k % 3], ls="--", lw=1.1, label=lab
+            )
+            top = max(top, value * scale)
+        _speed_marks(ax, rpm, kinds, labels)
+        ax.set_ylabel(panel["ylabel"])
+        ax.set_ylim(0.0, 1.08 * top if top > 0 else 1.0)
+        _finish(ax, legend=False)
+    axes[0].set_title(title, loc="left")
+    axes[-1].set_xlabel("propeller speed [rpm]")
+    _legend_below(fig, axes)
+    return fig
+
+
+def dangerous_phase_figure(
+    phases_deg: Sequence[float],
+    cases: Sequence[int],
+    betas_deg: Sequence[float],
+    curves: Sequence[Sequence[Sequence[float | None] | None]],
+    title: str,
+    ylabel: str = "peak |torque| [kN·m]",
+    scale: float = 1e-3,
+) -> Figure:
+    """Peak |torque| against the ice start phase phi0 at one speed, per case and inclination.
+
+    ``curves[case][beta]`` holds one value per phase [N*m] (None: that point failed, not drawn).
+    Top: the values (scaled by ``scale`` to the unit of ``ylabel``); bottom: each curve relative to
+    its own mean over the phases, 100 (y / mean(y) - 1) [%], which shows the phase dependence when
+    it is small against the mean torque. The maximum of each curve (the dangerous phase) is marked.
+    """
+    fig = Figure(figsize=(FIG_WIDTH, 3.9), layout="constrained")
+    ax, ax2 = fig.subplots(2, 1, sharex=True, height_ratios=(1.4, 1.0))
+    ph = np.asarray(phases_deg, dtype=float)
+    for c, case in enumerate(cases):
+        for b, beta in enumerate(betas_deg):
+            vals = curves[c][b] if c < len(curves) and b < len(curves[c]) else None
+            if vals is None or not len(vals):
+                continue
+            y = _nan_list(vals) * scale
+            if not np.any(np.isfinite(y)):
+                continue
+            lab = f"case {case}" + (f", β0 = {beta:.3g}°" if len(betas_deg) > 1 else "")
+            style = {"color": case_colour(case), "ls": beta_style(b), "lw": 1.0}
+            ax.plot(ph, y, label=lab, **style)
+            k = int(np.nanargmax(y))
+            ax.plot([ph[k]], [y[k]], marker="v", color=case_colour(case), ms=4)
+            mean = float(np.nanmean(y))
+            if mean > 0:
+                rel = 100.0 * (y / mean - 1.0)
+                ax2.plot(ph, rel, **style)
+                ax2.plot([ph[k]], [rel[k]], marker="v", color=case_colour(case), ms=4)
+    ax.set_ylabel(ylabel)
+    ax2.set_ylabel("relative to the\nphase mean [%]")
+    ax2.axhline(0.0, color="0.6", lw=0.7)
+    ax2.set_xlabel("ice start phase φ0 [deg]")
+    ax2.set_xlim(0.0, 360.0)
+    ax2.set_xticks(np.arange(0.0, 361.0, 45.0))
+    ax.set_title(title, loc="left")
+    _finish(ax, legend=False)
+    _finish(ax2, legend=False)
+    _legend_below(fig, [ax])
+    return fig
+
+
+def inclination_envelope_figure(
+    rpm: Sequence[float],
+    cases: Sequence[int],
+    betas_deg: Sequence[float],
+    beta_max_deg: Sequence[Sequence[Sequence[float | None]]],
+    beta_min_deg: Sequence[Sequence[Sequence[float | None]]],
+    joint: str,
+    kinds: Sequence[str] = (),
+    labels: Sequence[str] = (),
+) -> Figure:
+    """Largest and smallest inclination beta of a moving joint during the ice sequence against speed.
+
+    ``beta_max_deg[case][speed][beta0]`` and ``beta_min_deg`` in degrees; the design values beta0
+    are drawn as thin grey lines.
+    """
+    fig = Figure(figsize=(FIG_WIDTH, 3.1), layout="constrained")
+    ax = fig.subplots()
+    order = _sorted_speeds(rpm)
+    x = np.asarray(rpm, dtype=float)[order]
+    for beta in betas_deg:
+        ax.axhline(beta, color="0.6", lw=0.7)
+    for c, case in enumerate(cases):
+        for b, beta in enumerate(betas_deg):
+            hi = _nan_list([beta_max_deg[c][s][b] for s in range(len(rpm))])[order]
+            lo = _nan_list([beta_min_deg[c][s][b] for s in range(len(rpm))])[order]
+            lab = f"case {case}" + (f", β0 = {beta:.3g}°" if len(betas_deg) > 1 else "")
+            ax.plot(x, hi, color=case_colour(case), ls=beta_style(b), lw=1.0, marker="^", ms=2.5, label=lab)
+            ax.plot(x, lo, color=case_colour(case), ls=beta_style(b), lw=1.0, marker="v", ms=2.5)
+    _speed_marks(ax, rpm, kinds, labels)
+    ax.set_xlabel("propeller speed [rpm]")
+    ax.set_ylabel("inclination β [deg] (▲ max, ▼ min)")
+    ax.set_title(f"{joint}: inclination range during the ice sequence", loc="left")
+    _finish(ax, legend=False)
+    _legend_below(fig, [ax])
+    return fig
+
+
+# --------------------------------------------------------------------------------------------------
+# worst-case time histories
+
+
+def time_history_figure(history: Mapping[str, Any], highlight: Sequence[str] = ()) -> Figure:
+    """Worst-case time history: spring torques with the ice torque, speeds, and beta of moving joints.
+
+    Parameters
+    ----------
+    history : mapping
+        One entry of ``post.histories``: ``t`` [s], ``spring_torque`` {name: [N*m]},
+        ``prop_speed_rpm``, ``motor_speed_rpm`` [rpm], ``beta_deg`` {joint: [deg]},
+        ``ice_torque`` and ``motor_torque`` [N*m].
+    highlight : spring names drawn bold (the components whose worst point this is)
+    """
+    t = np.asarray(history.get("t", []), dtype=float)
+    betas = dict(history.get("beta_deg", {}) or {})
+    rows = 3 if betas else 2
+    fig = Figure(figsize=(FIG_WIDTH, 1.9 * rows + 0.5), layout="constrained")
+    axes = fig.subplots(rows, 1, sharex=True, squeeze=False)[:, 0]
+    ax = axes[0]
+    for k, (name, tq) in enumerate(dict(history.get("spring_torque", {})).items()):
+        bold = name in highlight
+        ax.plot(
+            t,
+            np.asarray(tq, dtype=float) / 1e3,
+            lw=1.3 if bold else 0.7,
+            color=f"C{k % 10}",
+            alpha=1.0 if bold else 0.75,
+            label=name + (" (worst here)" if bold else ""),
+        )
+    if history.get("ice_torque") is not None:
+        ax.plot(
+            t,
+            -np.asarray(history["ice_torque"], dtype=float) / 1e3,
+            color="0.35",
+            lw=0.7,
+            ls="--",
+            label="ice torque on the propeller (sign: load)",
+        )
+    if history.get("motor_torque") is not None:
+        ax.plot(
+            t,
+            np.asarray(history["motor_torque"], dtype=float) / 1e3,
+            color="0.2",
+            lw=0.8,
+            ls=":",
+            label="prime-mover torque",
+        )
+    ax.set_ylabel("torque [kN·m]")
+    _finish(ax, legend=False)
+    _legend_right(ax)
+    ax = axes[1]
+    if history.get("prop_speed_rpm") is not None:
+        ax.plot(t, history["prop_speed_rpm"], color="C0", lw=1.0, label="propeller")
+    if history.get("motor_speed_rpm") is not None:
+        ax.plot(t, history["motor_speed_rpm"], color="C3", lw=0.8, ls="--", label="prime mover")
+    ax.set_ylabel("speed [rpm]")
+    _finish(ax, legend=False)
+    _legend_right(ax)
+    if betas:
+        ax = axes[2]
+        for k, (name, b) in enumerate(betas.items()):
+            ax.plot(t, b, color=f"C{(k + 4) % 10}", lw=1.0, label=name)
+        ax.axhline(float(history.get("beta0_deg", 0.0)), color="0.6", lw=0.7, label="β0")
+        ax.set_ylabel("inclination β [deg]")
+        _finish(ax, legend=False)
+        _legend_right(ax)
+    axes[-1].set_xlabel("time [s] (ice sequence starts at t = 0)")
+    if t.size:
+        axes[-1].set_xlim(float(t[0]), float(t[-1]))
+    return fig
+
+
+# --------------------------------------------------------------------------------------------------
+# band amplitudes
+
+
+def band_amplitude_figure(
+    bands: Mapping[str, Sequence[Mapping[str, Any]]], band_labels: Sequence[str]
+) -> Figure:
+    """Band amplitudes of every spring's torque against the inclination beta0.
+
+    ``bands[spring]`` is a list of {beta0_deg, amplitudes: [N*m per band]}; one panel per spring,
+    one line per band, logarithmic torque axis (the bands differ by orders of magnitude; amplitudes
+    below 1e-3 N*m are drawn at 1e-3 N*m). With a single inclination the figure is
+    :func:`band_bar_figure` instead.
+    """
+    betas = {round(float(r["beta0_deg"]), 9) for rows in bands.values() for r in rows}
+    if len(betas) <= 1:
+        return band_bar_figure(bands, band_labels)
+    names = [n for n, rows in bands.items() if rows]
+    cols = 2 if len(names) > 1 else 1
+    nrows = max(1, math.ceil(len(names) / cols))
+    fig = Figure(figsize=(FIG_WIDTH, 1.9 * nrows + 0.6), layout="constrained")
+    axes = fig.subplots(nrows, cols, squeeze=False).ravel()
+    for ax, name in zip(axes, names, strict=False):
+        rows = sorted(bands[name], key=lambda r: float(r["beta0_deg"]))
+        x = np.array([float(r["beta0_deg"]) for r in rows])
+        for k, lab in enumerate(band_labels):
+            y = np.array([max(float(r["amplitudes"][k]), 1e-3) for r in rows]) / 1e3
+            ax.plot(x, y, marker="o", ms=3, lw=1.0, color=f"C{k}", label=lab)
+        ax.set_yscale("log")
+        ax.set_title(name, loc="left")
+        ax.set_xlabel("inclination β0 [deg]")
+        ax.set_ylabel("amplitude [kN·m]")
+        if x.size == 1:
+            ax.set_xlim(float(x[0]) - 1.0, float(x[0]) + 1.0)
+        _finish(ax, legend=False)
+    for ax in axes[len(names) :]:
+        ax.set_axis_off()
+    _legend_below(fig, list(axes[: len(names)]))
+    return fig
+
+
+def band_bar_figure(bands: Mapping[str, Sequence[Mapping[str, Any]]], band_labels: Sequence[str]) -> Figure:
+    """Band amplitudes of every spring's torque as grouped bars (one inclination only).
+
+    One group per spring, one bar per band, logarithmic torque axis (amplitudes below 1e-3 N*m are
+    drawn at 1e-3 N*m).
+    """
+    names = [n for n, rows in bands.items() if rows]
+    fig = Figure(figsize=(FIG_WIDTH, 2.8), layout="constrained")
+    ax = fig.subplots()
+    x = np.arange(len(names))
+    width = 0.8 / max(len(band_labels), 1)
+    for k, lab in enumerate(band_labels):
+        y = [max(float(bands[n][0]["amplitudes"][k]), 1e-3) / 1e3 for n in names]
+        ax.bar(x + (k - (len(band_labels) - 1) / 2) * width, y, width=width, color=f"C{k}", label=lab)
+    ax.set_yscale("log")
+    ax.set_xticks(x)
+    ax.set_xticklabels(names, fontsize=7)
+    ax.set_ylabel("amplitude [kN·m]")
+    ax.set_title("band amplitudes at each component's worst point", loc="left")
+    _finish(ax, legend=False)
+    _legend_below(fig, [ax])
+    return fig
+
+
+# --------------------------------------------------------------------------------------------------
+# UR M68
+
+
+def m68_figure(per_speed: Sequence[Mapping[str, Any]], component: str) -> Figure:
+    """Steady torsional vibration stress against the UR M68 limit for continuous operation.
+
+    ``per_speed`` rows: ``speed_rpm``, ``tau`` (nominal vibratory shear stress amplitude [Pa]) and
+    ``tau_c`` (tau_C(lambda) [Pa]), lambda = n / n_MCR (IACS UR M68 via KR Pt 5 Ch 4 202.1(1)).
+    """
+    fig = Figure(figsize=(FIG_WIDTH, 2.6), layout="constrained")
+    ax = fig.subplots()
+    rows = sorted(per_speed, key=lambda r: float(r["speed_rpm"]))
+    x = np.array([float(r["speed_rpm"]) for r in rows])
+    ax.plot(
+        x,
+        [float(r["tau"]) / 1e6 for r in rows],
+        marker=".",
+        color="C0",
+        lw=1.0,
+        label="steady vibratory stress τ_v",
+    )
+    ax.plot(
+        x,
+        [float(r["tau_c"]) / 1e6 for r in rows],
+        color="#b02020",
+        ls="--",
+        lw=1.1,
+        label="UR M68 limit τ_C(λ), continuous operation",
+    )
+    ax.set_xlabel("propeller speed [rpm]")
+    ax.set_ylabel("shear stress amplitude [MPa]")
+    ax.set_title(f"{component}: torsional vibration stress before the ice", loc="left")
+    ax.set_ylim(bottom=0.0)
+    _finish(ax)
+    return fig

@@ -1,0 +1,173 @@
+"""Render the compliance dossier (HTML and PDF) from a results document (DESIGN §7).
+
+The HTML is one self-contained file (inline CSS and SVG, no external resource); the PDF is printed
+from the same HTML by WeasyPrint (A4, running header with vessel name and revision, page numbers).
+The report stage reads results only; it never runs an analysis (DESIGN §2).
+
+Determinism: the same document (and the same SOURCE_DATE_EPOCH when the input gives no date) gives
+the same HTML byte for byte: figures are deterministic SVG (:mod:`shaftcheck.report.svg`), every
+mapping is rendered in document order, and no time stamp is written except the dossier date.
+
+Writes are atomic (:mod:`shaftcheck.atomic`): an interrupted render leaves no complete-looking file.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import re
+import warnings
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+import jinja2
+
+from shaftcheck.atomic import write_bytes, write_text
+from shaftcheck.report.context import build_context
+from shaftcheck.report.fmt import FILTERS, num
+from shaftcheck.resources import templates_dir
+
+SCHEMA_PREFIX = "shaftcheck.results/"
+FORMATS = ("pdf", "html")
+# formats another stage writes (``shaftcheck run --format``); accepted and ignored here
+OTHER_FORMATS = ("json", "junit")
+FILE_NAMES = {"html": "report.html", "pdf": "report.pdf"}
+TEMPLATE = "dossier.html.j2"
+
+
+class ReportError(ValueError):
+    """The document cannot be rendered (not a results document, unknown format)."""
+
+
+def check_document(doc: Any) -> None:
+    """Raise ReportError unless ``doc`` is a results document of schema ``shaftcheck.results/<n>``."""
+    if not isinstance(doc, Mapping):
+        raise ReportError(f"a results document is a JSON object, not {type(doc).__name__}")
+    schema = doc.get("schema")
+    if not isinstance(schema, str) or not schema.startswith(SCHEMA_PREFIX):
+        raise ReportError(
+            f"not a shaftcheck results document: schema is {schema!r}, expected '{SCHEMA_PREFIX}1' "
+            "(results.json written by 'shaftcheck run')"
+        )
+    if not isinstance(doc.get("vessel"), Mapping):
+        raise ReportError("the results document has no 'vessel' object")
+
+
+def _substitute(formula: str, q: Mapping[str, Any]) -> str:
+    """The Q_max formula text with the input values written in for its symbols (display only).
+
+    'k*(1 - d/D)*(P07/D)^0.16*(n*D)^0.17*D^3, k = 10.4 (...) [kN*m]' -> the part before the first
+    comma or bracket with d, D, P07, n, H_ice replaced by their values (m, rev/s) and * by ×.
+    """
+    head = re.split(r",|\[", str(formula), maxsplit=1)[0].strip()
+    values = {
+        "P07": q.get("P07"),
+        "H_ice": q.get("H_ice"),
+        "D": q.get("D"),
+        "d": q.get("d"),
+        "n": q.get("n_rev_per_s"),
+    }
+
+    def repl(m: re.Match[str]) -> str:
+        v = values.get(m.group(0))
+        return num(v) if v is not None else m.group(0)
+
+    text = re.sub(r"\bP07\b|\bH_ice\b|\bD\b|\bd\b|\bn\b", repl, head)
+    return text.replace("*", " × ")
+
+
+def environment() -> jinja2.Environment:
+    """The Jinja2 environment of the dossier templates (autoescape on for every template)."""
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(templates_dir())),
+        autoescape=True,
+        keep_trailing_newline=True,
+        trim_blocks=False,
+        lstrip_blocks=False,
+    )
+    env.filters.update(FILTERS)
+    env.filters["substitute"] = _substitute
+    return env
+
+
+def render_html(doc: Mapping[str, Any], environ: Mapping[str, str] | None = None) -> str:
+    """The dossier as one self-contained HTML document (str).
+
+    Parameters
+    ----------
+    doc : results document (docs/results-contract.md), e.g. ``json.load(open("results.json"))``
+    environ : environment for SOURCE_DATE_EPOCH (default: ``os.environ``)
+    """
+    check_document(doc)
+    context = build_context(doc, environ)
+    return environment().get_template(TEMPLATE).render(**context)
+
+
+def html_to_pdf(html: str) -> bytes:
+    """Print the dossier HTML to PDF bytes with WeasyPrint (the print stylesheet sets A4, header, pages)."""
+    with warnings.catch_warnings():
+        # WeasyPrint warns once that a future version will need HarfBuzz-Subset; not the reader's concern
+        warnings.simplefilter("ignore", DeprecationWarning)
+        import weasyprint
+
+        logging.getLogger("weasyprint").setLevel(logging.ERROR)
+        logging.getLogger("fontTools").setLevel(logging.ERROR)
+        return weasyprint.HTML(string=html, base_url=None).write_pdf()
+
+
+def _formats(formats: Iterable[str] | str) -> list[str]:
+    if isinstance(formats, str):
+        formats = [f for f in formats.split(",") if f.strip()]
+    out: list[str] = []
+    for f in formats:
+        name = str(f).strip().lower()
+        if name in OTHER_FORMATS:
+            continue
+        if name not in FORMATS:
+            raise ReportError(f"unknown dossier format {f!r}: use pdf and/or html")
+        if name not in out:
+            out.append(name)
+    return out
+
+
+def render(
+    doc: Mapping[str, Any],
+    out_dir: str | os.PathLike[str],
+    formats: Iterable[str] | str = FORMATS,
+    environ: Mapping[str, str] | None = None,
+) -> dict[str, Path]:
+    """Write the dossier of a results document into ``out_dir``.
+
+    Parameters
+    ----------
+    doc : results document (schema ``shaftcheck.results/1``)
+    out_dir : output directory (created if missing)
+    formats : 'pdf' and/or 'html' (a comma-separated string is accepted; 'json' and 'junit', which
+        ``shaftcheck run`` writes itself, are ignored)
+    environ : environment for SOURCE_DATE_EPOCH (default: ``os.environ``)
+
+    Returns
+    -------
+    dict mapping each written format to its path (``report.html``, ``report.pdf``).
+
+    Raises
+    ------
+    ReportError : not a results document, or an unknown format.
+    """
+    wanted = _formats(formats)
+    check_document(doc)
+    out = Path(out_dir)
+    written: dict[str, Path] = {}
+    if not wanted:
+        return written
+    html = render_html(doc, environ)
+    if "html" in wanted:
+        path = out / FILE_NAMES["html"]
+        write_text(path, html)
+        written["html"] = path
+    if "pdf" in wanted:
+        path = out / FILE_NAMES["pdf"]
+        write_bytes(path, html_to_pdf(html))
+        written["pdf"] = path
+    return {k: written[k] for k in FORMATS if k in written}

@@ -1,0 +1,394 @@
+"""The compliance dossier (shaftcheck.report, `shaftcheck report`): content, escaping, determinism, CLI.
+
+The document under test comes from a small real run of the main example (examples/polar_tug.yaml):
+all four rule cases, inclinations 3 and 8 deg, ice start phases every 90 deg, 4 speeds (300 and 600 rpm of
+the operating range, MCR bollard 696 rpm and MCR 750 rpm; the other speeds of the plan are dropped to keep
+the run short), 3 settling revolutions, serial executor; then the post-analyses and build_results. It is
+rendered once to HTML and PDF (module fixtures) and the tests read those files; a second HTML render goes
+through `shaftcheck report`.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import re
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from shaftcheck.cli import app
+from shaftcheck.report import ReportError, render, render_html
+from shaftcheck.report.context import SECTIONS, build_context, resolve_date, torque_allowables
+from shaftcheck.report.fmt import knm, num, pct
+from shaftcheck.report.svg import figure_svg
+
+EPOCH = {"SOURCE_DATE_EPOCH": "1767225600"}  # 2026-01-01T00:00:00Z
+ANALYSIS = """analysis:
+  cases: all
+  speeds: {from: 300 rpm, to: 105 %, step: 150 rpm}
+  phase_step: 90 deg
+  inclinations: [3 deg, 8 deg]
+  settle_revolutions: 3
+"""
+
+
+def small_results(examples: Path, name: str | None = None) -> dict[str, Any]:
+    """Results document of a reduced real run of the main example (see the module docstring)."""
+    from shaftcheck import pipeline as pl
+    from shaftcheck.model import build_model
+    from shaftcheck.spec.loader import load_spec_text
+    from shaftcheck.verdict import build_results
+
+    text = (examples / "polar_tug.yaml").read_text(encoding="utf-8")
+    text = text[: text.index("\nanalysis:") + 1] + ANALYSIS
+    if name is not None:
+        text = text.replace("name: Polar Tug", f"name: {json.dumps(name)}", 1)
+    spec = load_spec_text(text, "polar_tug.yaml")
+    line = build_model(spec)
+    plan = pl.make_plan(spec, line)
+    keep = [i for i, s in enumerate(plan.speeds) if s.kind in ("mcr", "bollard") or s.rpm in (300.0, 600.0)]
+    plan.speeds = [plan.speeds[i] for i in keep]
+    plan.dt = [[row[i] for i in keep] for row in plan.dt]
+    scan = pl.run_scan(line, plan, executor="serial")
+    post = pl.post_analyses(line, plan, scan)
+    return build_results(spec, line, plan, scan, post, source_text=text)
+
+
+@pytest.fixture(scope="module")
+def doc(examples: Path) -> dict[str, Any]:
+    return small_results(examples)
+
+
+@pytest.fixture(scope="module")
+def rendered(doc: dict[str, Any], tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    out = tmp_path_factory.mktemp("dossier")
+    return render(doc, out, ("pdf", "html"), environ=EPOCH)
+
+
+@pytest.fixture(scope="module")
+def html(rendered: dict[str, Path]) -> str:
+    return rendered["html"].read_text(encoding="utf-8")
+
+
+@pytest.fixture(scope="module")
+def pdf_text(rendered: dict[str, Path]) -> list[str]:
+    from pypdf import PdfReader
+
+    reader = PdfReader(str(rendered["pdf"]))
+    return [page.extract_text() or "" for page in reader.pages]
+
+
+def _text(html: str) -> str:
+    """The HTML without its SVG figures and tags (what a reader sees as text)."""
+    body = re.sub(r"<svg\b.*?</svg>", "", html, flags=re.S)
+    body = re.sub(r"<style\b.*?</style>", "", body, flags=re.S)
+    return " ".join(re.sub(r"<[^>]+>", " ", body).split())
+
+
+def light(doc: dict[str, Any]) -> dict[str, Any]:
+    """A copy of ``doc`` without the parts that make many figures (for the quick rendering tests)."""
+    d = copy.deepcopy(doc)
+    for key in ("scan", "post", "excitation_curves", "campbell"):
+        d.pop(key, None)
+    d["modes"] = []
+    d["checks"] = [c for c in d["checks"] if not c.get("details", {}).get("per_speed")]
+    return d
+
+
+# --------------------------------------------------------------------------------------------------
+# the PDF
+
+
+def test_pdf_opens_with_vessel_sections_verdict_and_page_count(doc, pdf_text):
+    text = "\n".join(pdf_text)
+    assert "Polar Tug" in text
+    for _, title in SECTIONS:
+        assert title in text, title
+    assert doc["verdict"]["status"].upper() in text
+    # cover + contents + 14 sections, each starting a page, with 21 figures and 10 check cards: the main
+    # example's dossier of this grid has 30-36 pages (33 when this test was written); 24-48 leaves room
+    # for layout changes while still catching a lost section or a page per table row
+    assert 24 <= len(pdf_text) <= 48
+
+
+def test_pdf_running_header_and_page_numbers(pdf_text):
+    n = len(pdf_text)
+    assert "shaftcheck compliance dossier" not in pdf_text[0]  # the cover has no running header
+    for k in (2, n // 2, n - 1):
+        page = pdf_text[k]
+        assert "Polar Tug — revision A" in page
+        assert f"page {k + 1} of {n}" in page
+
+
+def test_cover_identity(doc, html):
+    text = _text(html)
+    assert doc["input"]["sha256"] in text
+    assert "2026-01-01" in text and "SOURCE_DATE_EPOCH" in text  # EPOCH above, the spec gives no date
+    assert f"shaftcheck {doc['software']['version']}" in text
+    assert "fsicr-2017" in text and "IA" in text
+    assert "revision" in text
+
+
+# --------------------------------------------------------------------------------------------------
+# the HTML
+
+
+def expected_figures(doc: dict[str, Any]) -> list[str]:
+    """Titles of every figure the document calls for (docs/dossier.md), in reading order."""
+    springs = [s["name"] for s in doc["scan"]["springs"]]
+    titles = ["Line schematic", "Mode shapes", "Campbell diagram"]
+    titles += [f"Ice torque of case {c['case']}" for c in doc["excitation_curves"]]
+    titles += [f"Speed sweep of {s}" for s in springs]
+    titles += [f"Inclination range of {j['name']}" for j in doc["scan"]["joints"]]
+    titles += ["Speed drop"]
+    titles += [f"Dangerous phase of {s}" for s in springs]
+    titles += [f"Worst case of {', '.join(h['components'])}" for h in doc["post"]["histories"]]
+    titles += ["Band amplitudes against inclination"]
+    titles += [
+        f"Torsional vibration stress of {c['component']}"
+        for c in doc["checks"]
+        if c.get("details", {}).get("per_speed")
+    ]
+    return titles
+
+
+def test_every_figure_is_in_the_html(doc, html):
+    titles = expected_figures(doc)
+    figures = re.findall(r'<figure class="figure" id="(fig\d+)">\s*<div class="svgwrap"><svg\b', html)
+    assert figures == [f"fig{k}" for k in range(1, len(titles) + 1)]
+    captions = re.findall(r'<span class="label">Figure (\d+)\. (.*?)\.</span>', html)
+    assert [int(n) for n, _ in captions] == list(range(1, len(titles) + 1))
+    assert [t for _, t in captions] == titles
+    # this document: 4 cases, 4 springs, 1 moving joint, 2 worst-case histories, 1 UR M68 shaft -> 21
+    assert len(titles) == 21
+
+
+def test_html_is_self_contained(html):
+    assert "<link" not in html and "<script" not in html and "@import" not in html
+    assert not re.search(r"""(src|href)=["'](?!#)""", html)  # only in-document links
+    assert "url(http" not in html and "url(//" not in html
+    ids = re.findall(r'\bid="([^"]+)"', html)
+    assert len(ids) == len(set(ids))  # no two inline SVGs share an id
+
+
+def test_every_section_has_content_or_a_reason(html):
+    sections = re.findall(
+        r'<section class="sec sec-(\w+)[^"]*" id="sec-\w+">(.*?)</section>', html, flags=re.S
+    )
+    assert [s for s, _ in sections] == [sid for sid, _ in SECTIONS]
+    for sid, body in sections:
+        words = _text(body).split()
+        assert len(words) > 20 or "Section omitted:" in body, sid
+
+
+def test_numbers_come_from_the_document(doc, html):
+    text = _text(html)
+    q = doc["rule_loads"]["q_max"]["value"]
+    # hand computation in the header of examples/polar_tug.yaml (FSICR 2017 605.6(1), n = 11.6 rev/s):
+    # Q_max = 10.9 (1 - 0.36/1.2) (1.1/1.2)^0.16 (11.6*1.2)^0.17 1.2^3 = 20.3 kN*m
+    assert q == pytest.approx(20.3e3, rel=5e-3)
+    assert f"= {knm(q)} kN·m" in text
+    assert "10.9 × (1 - 0.36/1.2) × (1.1/1.2)^0.16 × (11.6 × 1.2)^0.17 × 1.2^3" in text
+    for c in doc["checks"]:  # every verdict-table row prints the check's own utilisation
+        assert pct(c["utilisation"]) in text
+    assert "maker's data, not a class rule" in text
+    # the natural frequencies table prints the modal analysis of the document (first elastic mode 33.8 Hz,
+    # examples/polar_tug.yaml header) to 4 significant digits
+    f1 = next(
+        f
+        for f, k in zip(doc["modes"][0]["natural_frequencies_hz"], doc["modes"][0]["kind"], strict=True)
+        if k == "torsional"
+    )
+    assert f1 == pytest.approx(33.8, abs=0.05)
+    assert f"<td>{num(f1)}</td>" in html
+
+
+def test_user_text_is_escaped(doc):
+    d = light(doc)
+    d["vessel"]["name"] = "<script>alert(1)</script>"
+    d["input"]["text"] = "vessel: {name: '</pre><script>alert(2)</script>'}\n"
+    d["model"]["springs"][0]["name"] = "<b>motor shaft</b>"
+    out = render_html(d, EPOCH)
+    assert "<script" not in out and "<b>motor" not in out
+    assert "&lt;script&gt;alert(1)&lt;/script&gt;" in out
+    assert "&lt;/pre&gt;&lt;script&gt;alert(2)&lt;/script&gt;" in out
+    assert "&lt;b&gt;motor shaft&lt;/b&gt;" in out
+
+
+def test_absent_data_omits_sections_with_a_reason(doc):
+    out = render_html(light(doc), EPOCH)
+    text = _text(out)
+    for sid in ("campbell", "excitation", "sweeps", "phase", "histories", "bands", "modes"):
+        body = re.search(rf'<section class="sec sec-{sid}[^"]*" id="sec-{sid}">(.*?)</section>', out, re.S)
+        assert body is not None and "Section omitted:" in body.group(1), sid
+    assert "the results document holds no recomputed histories" in text
+    # a line without moving joints: the inclination figures and the coupling check are explained away
+    d = copy.deepcopy(doc)
+    for key in ("excitation_curves", "campbell"):  # fewer figures: this part only looks at the text
+        d.pop(key)
+    d["modes"] = []
+    d["scan"]["springs"] = d["scan"]["springs"][:1]
+    d["post"]["histories"] = d["post"]["histories"][:1]
+    d["scan"]["joints"] = []
+    for h in d["post"]["histories"]:
+        h["beta_deg"] = {}
+    d["post"]["convergence"]["coupling"] = []
+    ctx = build_context(d, EPOCH)
+    sweeps = next(s for s in ctx["sections"] if s.id == "sweeps")
+    assert (
+        sweeps.data["joint_figures"] == []
+        and "no Cardan joint whose inclination moves" in sweeps.data["joints_omitted"]
+    )
+    solver = next(s for s in ctx["sections"] if s.id == "solver")
+    assert "no joint inclination moves" in solver.data["coupling_omitted"]
+    hist = next(s for s in ctx["sections"] if s.id == "histories")
+    assert "no inclination panel" in hist.data["no_beta"]
+
+
+def test_not_a_results_document_is_refused(tmp_path):
+    with pytest.raises(ReportError, match="not a shaftcheck results document"):
+        render({"schema": "shaftcheck.scan/1", "vessel": {}}, tmp_path)
+    with pytest.raises(ReportError, match="unknown dossier format"):
+        render({"schema": "shaftcheck.results/1", "vessel": {}}, tmp_path, ("docx",))
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_interrupted_render_leaves_no_complete_looking_file(doc, tmp_path, monkeypatch):
+    old = "old dossier"
+    (tmp_path / "report.html").write_text(old, encoding="utf-8")
+
+    def interrupted(src, dst):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr("shaftcheck.atomic.os.replace", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        render(light(doc), tmp_path, ("html",), environ=EPOCH)
+    assert (tmp_path / "report.html").read_text(encoding="utf-8") == old
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["report.html"]  # no .part file left
+
+
+# --------------------------------------------------------------------------------------------------
+# pieces
+
+
+def test_dossier_date_sources():
+    assert resolve_date({"date": "2025-03-04"}, EPOCH) == ("2025-03-04", "vessel.date of the input")
+    assert resolve_date({"date": "2025-03-04"}, EPOCH, {"date": "2025-03-04"})[0] == "2025-03-04"
+    assert resolve_date({}, EPOCH) == ("2026-01-01", "SOURCE_DATE_EPOCH")
+    # the run filled in its own day although the input gave none: SOURCE_DATE_EPOCH wins, else the run day
+    assert resolve_date({"date": "2025-03-04"}, EPOCH, {"date": None})[0] == "2026-01-01"
+    day, why = resolve_date({"date": "2025-03-04"}, {}, {"date": None})
+    assert day == "2025-03-04" and "day of the analysis run" in why
+    day, why = resolve_date({}, {})
+    assert re.fullmatch(r"\d{4}-\d{2}-\d{2}", day) and "day of rendering" in why
+
+
+def test_torque_allowables():
+    # nominal shear stress is linear in the torque: T_allow = Q / utilisation (closed form)
+    stress = {
+        "unit": "Pa",
+        "formula": "tau(Q_peak) <= x",
+        "utilisation": 0.25,
+        "capacity": 4.0e8,
+        "details": {"Q_peak": 30e3, "Q_Amax": 10e3},
+    }
+    assert torque_allowables(stress) == ("peak", pytest.approx(120e3, rel=1e-12))
+    fatigue = dict(stress, formula="tau(Q_Amax) <= y")
+    assert torque_allowables(fatigue) == ("amplitude", pytest.approx(40e3, rel=1e-12))
+    coupling = {"unit": "N*m", "formula": "Q_peak < 0.8*T_Kmax", "capacity": 60e3}
+    assert torque_allowables(coupling) == ("peak", 60e3)
+    diameter = {"unit": "m", "formula": "d_req(Q_peak) <= d", "capacity": 0.15, "utilisation": 0.8}
+    assert torque_allowables(diameter) is None  # d_req grows with the cube root of Q: no torque line
+
+
+def test_number_format():
+    assert num(3.0000000000000004) == "3"
+    assert num(20344.207) == "20344"  # integer digits are never replaced by zeros
+    assert num(0.000104109) == "0.0001041"
+    assert num(7.5e7) == "7.500e7"
+    assert num(None) == "–" and num(-0.0) == "0"
+    assert knm(45963.455) == "45.96"
+    assert pct(0.78199) == "78.2 %"
+
+
+def test_svg_is_deterministic_and_prefixed():
+    from matplotlib.figure import Figure
+
+    def make():
+        fig = Figure(figsize=(3, 2))
+        ax = fig.subplots()
+        ax.plot(np.arange(5), np.arange(5) ** 2, marker="o")
+        ax.set_xlabel("x [m] <&>")
+        return fig
+
+    a, b = figure_svg(make(), "f1"), figure_svg(make(), "f1")
+    assert a == b and a.startswith("<svg")
+    ids = re.findall(r'\bid="([^"]+)"', a)
+    assert ids and all(i.startswith("f1-") for i in ids)
+    refs = re.findall(r'href="#([^"]+)"', a) + re.findall(r"url\(#([^)]+)\)", a)
+    assert refs and all(r in ids for r in refs)
+    assert "<metadata" not in a and "<!--" not in a and "dc:date" not in a
+    with pytest.raises(ValueError):
+        figure_svg(make(), "1bad key")
+
+
+# --------------------------------------------------------------------------------------------------
+# command line
+
+
+def test_second_render_through_the_cli_gives_identical_html(doc, html, tmp_path):
+    res = tmp_path / "results.json"
+    res.write_text(json.dumps(doc), encoding="utf-8")
+    out = tmp_path / "again"
+    r = CliRunner().invoke(
+        app, ["report", str(res), "--out", str(out), "--format", "html", "--json"], env=EPOCH
+    )
+    assert r.exit_code == 0, r.output
+    info = json.loads(r.stdout)
+    assert info["ok"] is True and info["files"] == {"html": str(out / "report.html")}
+    assert info["verdict"] == doc["verdict"]["status"]
+    assert (out / "report.html").read_text(encoding="utf-8") == html  # same document -> same bytes
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        (None, "no such file"),
+        ("{not json", "not valid JSON"),
+        ('{"schema": "shaftcheck.scan/1"}', "not a shaftcheck results document"),
+    ],
+)
+def test_cli_report_bad_file_exits_2(tmp_path, content, message):
+    path = tmp_path / "results.json"
+    if content is not None:
+        path.write_text(content, encoding="utf-8")
+    r = CliRunner().invoke(app, ["report", str(path)])
+    assert r.exit_code == 2
+    output = " ".join(r.output.split())  # rich wraps long lines
+    assert message in output and "Traceback" not in output
+    r = CliRunner().invoke(app, ["report", str(path), "--json"])
+    assert r.exit_code == 2
+    info = json.loads(r.stdout)
+    assert info["ok"] is False and info["exit_code"] == 2 and message in info["error"]
+
+
+def test_cli_report_unknown_format_exits_2(doc, tmp_path):
+    path = tmp_path / "results.json"
+    path.write_text(json.dumps(light(doc)), encoding="utf-8")
+    r = CliRunner().invoke(app, ["report", str(path), "--format", "pdf,docx"])
+    assert r.exit_code == 2 and "unknown format 'docx'" in " ".join(r.output.split())
+    assert not (tmp_path / "report.pdf").exists()
+
+
+def test_cli_report_malformed_content_exits_2(doc, tmp_path):
+    d = light(doc)
+    d["model"]["bodies"] = 5  # schema identifier right, content not a list of bodies
+    path = tmp_path / "results.json"
+    path.write_text(json.dumps(d), encoding="utf-8")
+    r = CliRunner().invoke(app, ["report", str(path), "--format", "html"])
+    output = " ".join(r.output.split())
+    assert r.exit_code == 2 and "malformed" in output and "Traceback" not in output
