@@ -436,13 +436,12 @@ def post_analyses(
                 }
             )
         if coupling_check and dyn:
-            for scheme, tol in (
-                (
-                    "monolithic" if plan.settings["coupling"] == "staggered" else "staggered",
-                    plan.settings["coupling_tol"],
-                ),
-                ("staggered", 1e-6),
-            ):
+            # the other scheme at the plan's tolerance, and the staggered scheme at the quick tolerance
+            # (each variant once, and never the plan's own setting again)
+            own = (plan.settings["coupling"], plan.settings["coupling_tol"])
+            other = ("monolithic" if own[0] == "staggered" else "staggered", own[1])
+            variants = [other] + [v for v in [("staggered", 1e-6)] if v not in (own, other)]
+            for scheme, tol in variants:
                 p2 = copy.deepcopy(plan)
                 p2.settings["coupling"] = scheme
                 p2.settings["coupling_tol"] = tol
