@@ -1,6 +1,14 @@
 """Atomic file output: write to a temporary file in the target directory, fsync, then rename.
 
-An interrupted run therefore never leaves a half-written file under the final name.
+An interrupted run therefore never leaves a half-written file under the final name: whatever stops
+the write (Ctrl-C, a full disk, a killed process), the target is either the complete new file or
+whatever was there before (an older file stays intact, byte for byte). The temporary sibling
+``.NAME.XXXX.part`` is removed on every failure that Python sees; only a process killed outright
+(SIGKILL, power loss) can leave one behind, and nothing ever reads ``.part`` files.
+
+After the rename the directory itself is fsynced (where the file system allows it), so that the new
+name survives a power loss. An OSError that names no file is re-raised naming the target, so that a
+message such as "No space left on device" says which file could not be written.
 """
 
 from __future__ import annotations
@@ -13,15 +21,35 @@ from pathlib import Path
 from typing import IO
 
 
+def _fsync_directory(directory: Path) -> None:
+    """Best-effort fsync of a directory (makes a rename durable; not every file system supports it)."""
+    flags = os.O_RDONLY | getattr(os, "O_DIRECTORY", 0)
+    try:
+        fd = os.open(directory, flags)
+    except OSError:
+        return
+    try:
+        with contextlib.suppress(OSError):
+            os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
 @contextlib.contextmanager
 def atomic_open(
     path: str | os.PathLike[str], mode: str = "w", encoding: str | None = "utf-8"
 ) -> Iterator[IO]:
     """Open a temporary sibling of ``path`` for writing; rename it onto ``path`` only on success."""
     target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    binary = "b" in mode
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=target.parent)
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        binary = "b" in mode
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=target.parent)
+    except OSError as exc:
+        named = _naming(exc, target)
+        if named is exc:
+            raise
+        raise named from exc
     try:
         with os.fdopen(fd, mode, encoding=None if binary else encoding) as handle:
             yield handle
@@ -32,10 +60,22 @@ def atomic_open(
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, target)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
+    except BaseException as exc:
+        with contextlib.suppress(OSError):
             os.unlink(tmp)
-        raise
+        named = _naming(exc, target) if isinstance(exc, OSError) else exc
+        if named is exc:
+            raise
+        raise named from exc
+    _fsync_directory(target.parent)
+
+
+def _naming(exc: OSError, target: Path) -> OSError:
+    """``exc`` itself when it names a file, else the same error (same errno, so the same OSError
+    subclass) naming ``target``."""
+    if exc.filename is not None or exc.errno is None:
+        return exc
+    return OSError(exc.errno, exc.strerror or str(exc), str(target))
 
 
 def write_text(path: str | os.PathLike[str], text: str) -> None:
