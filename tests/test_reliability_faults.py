@@ -1,0 +1,562 @@
+"""Faults (issue 9, item 3): an unwritable output directory, a full disk, a worker process killed during a
+scan, a lost Dask worker, Ctrl-C, an unreadable cache and an unexpected exception inside a grid point.
+
+What every test checks, whatever the fault: the run ends with a clear message (and, on the command
+line, an exit code and no traceback); no partial file looks complete (atomic writes: no file under its
+final name is truncated, an older file stays intact byte for byte, no '.part' file is left behind);
+the cache stays consistent (every entry loads and passes its checksum); a rerun finishes the job and
+gives bit for bit the result of an uninterrupted scan (the reference, computed serially without cache).
+
+Faults are injected deterministically where a race would make the test flaky: a ScanInputs subclass
+(picklable, so it reaches spawned and Dask workers) kills its own worker process with SIGKILL or
+raises at a chosen grid point; the disk is a fake with a byte capacity patched into shaftcheck.atomic.
+Two tests send a real SIGINT to a ``shaftcheck run`` subprocess (as a terminal's Ctrl-C does, to the
+whole process group).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import errno
+import json
+import multiprocessing
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from test_reliability_models import SPEC, edit, small_plan
+from typer.testing import CliRunner
+
+import shaftcheck.atomic as atomic
+from shaftcheck.cli import app
+from shaftcheck.cli.common import Exit
+from shaftcheck.errors import AnalysisError
+from shaftcheck.model import build_model
+from shaftcheck.pipeline import make_plan, model_digest, run_scan, scan_inputs
+from shaftcheck.scan.cache import UnitCache
+from shaftcheck.scan.plan import ScanPlan
+from shaftcheck.scan.result import ScanResult
+from shaftcheck.scan.runner import ScanAbortedError, ScanInputs, carries_keyboard_interrupt, run_units
+from shaftcheck.scan.unit import UnitResult
+from shaftcheck.spec import load_spec_text
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+# ---------------------------------------------------------------------------------------------------
+# fixtures and helpers
+
+
+@pytest.fixture(scope="module")
+def grid():
+    """The SPEC line on a grid of 8 units (one case, 8 speeds, one inclination, 4 phases) and its
+    reference result (serial, no cache)."""
+    spec = load_spec_text(SPEC, "vessel.yaml")
+    line = build_model(spec)
+    plan = make_plan(spec, line)
+    picks = tuple(np.linspace(0, len(plan.speeds) - 1, 8).round().astype(int).tolist())
+    p = small_plan(plan, speeds=picks, phases=(0.0, 90.0, 180.0, 270.0))
+    reference = run_scan(line, p, executor="serial")
+    assert reference.ok.all() and p.n_units == 8
+    return line, p, reference
+
+
+def same(a: ScanResult, b: ScanResult) -> None:
+    for name in ScanResult.ARRAY_FIELDS:
+        if name != "seconds":
+            assert np.array_equal(getattr(a, name), getattr(b, name)), name
+
+
+def same_units(a: list[UnitResult], b: ScanResult) -> None:
+    for u in a:
+        c, s, k = u.case_index, u.speed_index, u.beta_index
+        assert np.array_equal(u.spring_max, b.spring_max[c, s, k])
+        assert np.array_equal(u.spring_min, b.spring_min[c, s, k])
+        assert np.array_equal(u.beta_max, b.beta_max[c, s, k])
+
+
+def cache_entries(directory: Path) -> int:
+    """Number of entries in a cache directory, after checking that each one loads (checksum, arrays)
+    and that no temporary file is left."""
+    assert not list(directory.rglob("*.part")), "a temporary file was left in the cache"
+    files = sorted(directory.rglob("*.npz"))
+    cache = UnitCache(directory)
+    for f in files:
+        assert cache.get(f.stem) is not None, f"cache entry {f.name} does not load"
+    assert cache.corrupt == 0
+    return len(files)
+
+
+def _running(pid: int) -> bool:
+    """Whether process ``pid`` exists and is not a zombie (Linux /proc)."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except (OSError, IndexError):
+        return False
+    return state != "Z"
+
+
+def pool_children(timeout: float = 5.0) -> list[int]:
+    """PIDs of process-pool workers of this process still running after ``timeout`` s. (A worker that
+    the pool's own thread has reaped may still look alive to multiprocessing, so /proc decides.)"""
+    t0 = time.monotonic()
+    while True:
+        pids = [
+            p.pid
+            for p in multiprocessing.active_children()
+            if p.name.startswith("SpawnProcess") and p.pid and _running(p.pid)
+        ]
+        if not pids or time.monotonic() - t0 > timeout:
+            return pids
+        time.sleep(0.05)
+
+
+@dataclasses.dataclass
+class FaultyInputs(ScanInputs):
+    """ScanInputs that misbehave at unit ``bad``: 'kill' = SIGKILL the process computing it (every time),
+    'kill-once' = only the first time (a marker file remembers it across processes), 'raise' = an
+    unexpected ValueError, 'interrupt' = KeyboardInterrupt, 'numba-interrupt' = the SystemError that a
+    compiled call raises when Ctrl-C arrives during it."""
+
+    bad: tuple[int, int, int] = (0, 0, 0)
+    fault: str = "kill"
+    marker: str = ""
+
+    def run(self, unit: tuple[int, int, int]) -> UnitResult:
+        if tuple(unit) == tuple(self.bad):
+            if self.fault == "kill" or (self.fault == "kill-once" and not os.path.exists(self.marker)):
+                if self.marker:
+                    Path(self.marker).touch()
+                os.kill(os.getpid(), signal.SIGKILL)
+                time.sleep(10)  # not reached
+            if self.fault == "raise":
+                raise ValueError("boom in a grid point")
+            if self.fault == "interrupt":
+                raise KeyboardInterrupt
+            if self.fault == "numba-interrupt":
+                try:
+                    raise KeyboardInterrupt
+                except KeyboardInterrupt as exc:
+                    raise SystemError("CPUDispatcher(...) returned a result with an exception set") from exc
+        return super().run(unit)
+
+
+def faulty(line, plan: ScanPlan, **kw: Any) -> FaultyInputs:
+    base = scan_inputs(line, plan)
+    return FaultyInputs(**{f.name: getattr(base, f.name) for f in dataclasses.fields(ScanInputs)}, **kw)
+
+
+class FakeDisk:
+    """A disk of ``capacity`` bytes behind shaftcheck.atomic: writes to files whose name contains
+    ``match`` count against it; the write that does not fit is written partly and then fails with
+    ENOSPC (as a real full disk does). ``fail_fsync``: the data fits but fsync reports ENOSPC (delayed
+    allocation); ``fail_replace``: the final rename fails with EIO."""
+
+    def __init__(self, capacity: int, match: str = "", fail_fsync: bool = False, fail_replace: bool = False):
+        self.capacity = capacity
+        self.used = 0
+        self.match = match
+        self.fail_fsync = fail_fsync
+        self.fail_replace = fail_replace
+        self.names: dict[int, str] = {}
+        self.failures = 0
+
+    def install(self, monkeypatch: pytest.MonkeyPatch) -> None:
+        real_mkstemp, real_fdopen = atomic.tempfile.mkstemp, atomic.os.fdopen
+        real_fsync, real_replace = atomic.os.fsync, atomic.os.replace
+        disk = self
+
+        class LimitedFile:
+            def __init__(self, handle):
+                self._h = handle
+
+            def write(self, data):
+                if disk.used + len(data) > disk.capacity:
+                    room = max(disk.capacity - disk.used, 0)
+                    self._h.write(data[:room])
+                    disk.used += room
+                    disk.failures += 1
+                    raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+                disk.used += len(data)
+                return self._h.write(data)
+
+            def __getattr__(self, name):
+                return getattr(self._h, name)
+
+            def __enter__(self):
+                return self
+
+            def __exit__(self, *exc):
+                self._h.close()
+                return False
+
+        def mkstemp(*args, **kwargs):
+            fd, name = real_mkstemp(*args, **kwargs)
+            self.names[fd] = name
+            return fd, name
+
+        def fdopen(fd, *args, **kwargs):
+            handle = real_fdopen(fd, *args, **kwargs)
+            name = self.names.get(fd, "")
+            return LimitedFile(handle) if self.match in name else handle
+
+        def fsync(fd):
+            if self.fail_fsync and any(self.match in n for n in self.names.values()):
+                self.failures += 1
+                raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+            return real_fsync(fd)
+
+        def replace(src, dst):
+            if self.fail_replace and self.match in str(dst):
+                self.failures += 1
+                raise OSError(errno.EIO, os.strerror(errno.EIO))
+            return real_replace(src, dst)
+
+        monkeypatch.setattr(atomic.tempfile, "mkstemp", mkstemp)
+        monkeypatch.setattr(atomic.os, "fdopen", fdopen)
+        monkeypatch.setattr(atomic.os, "fsync", fsync)
+        monkeypatch.setattr(atomic.os, "replace", replace)
+
+
+# ---------------------------------------------------------------------------------------------------
+# atomic writes under faults
+
+
+@pytest.mark.parametrize(
+    "disk",
+    [
+        FakeDisk(capacity=1000),  # the write runs out of space half way
+        FakeDisk(capacity=10**9, fail_fsync=True),  # the data is accepted, fsync reports ENOSPC
+        FakeDisk(capacity=10**9, fail_replace=True),  # the rename fails (EIO)
+    ],
+    ids=["enospc-on-write", "enospc-on-fsync", "eio-on-rename"],
+)
+def test_atomic_write_failure_keeps_the_old_file_and_names_the_target(tmp_path, monkeypatch, disk) -> None:
+    target = tmp_path / "results.json"
+    atomic.write_text(target, "old content\n")
+    disk.install(monkeypatch)
+    with pytest.raises(OSError) as err:
+        atomic.write_text(target, "x" * 5000)
+    assert disk.failures == 1
+    assert err.value.errno in (errno.ENOSPC, errno.EIO)
+    assert err.value.filename == str(target)  # the message says which file could not be written
+    assert target.read_text() == "old content\n"  # untouched, byte for byte
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["results.json"]  # no '.part' left
+
+
+@pytest.mark.parametrize("exc", [KeyboardInterrupt, RuntimeError])
+def test_atomic_write_interrupted_inside_the_block_leaves_nothing(tmp_path, exc) -> None:
+    target = tmp_path / "report.html"
+    with pytest.raises(exc), atomic.atomic_open(target) as handle:
+        handle.write("<html>half")
+        raise exc
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_atomic_write_gives_the_usual_file_mode(tmp_path) -> None:
+    # mkstemp makes 0600; the file must end as a plain open() would make it: 0666 less the umask
+    umask = os.umask(0o022)
+    try:
+        atomic.write_bytes(tmp_path / "a.bin", b"1")
+    finally:
+        os.umask(umask)
+    assert (tmp_path / "a.bin").stat().st_mode & 0o777 == 0o644
+
+
+# ---------------------------------------------------------------------------------------------------
+# the cache under faults (library level)
+
+
+def test_disk_full_during_a_scan_stops_it_cleanly_and_the_rerun_resumes(grid, tmp_path, monkeypatch) -> None:
+    line, plan, reference = grid
+    cache = tmp_path / "cache"
+    entry_size = 9000  # one cache entry of this grid is about 5.6 kB: two fit, the third does not
+    disk = FakeDisk(capacity=2 * entry_size)
+    disk.install(monkeypatch)
+    with pytest.raises(ScanAbortedError) as err:
+        run_scan(line, plan, executor="serial", cache_dir=cache)
+    monkeypatch.undo()  # space freed
+    msg = str(err.value)
+    assert isinstance(err.value, AnalysisError)
+    assert "cannot write the result cache" in msg and "No space left on device" in msg
+    assert "run the same analysis again" in msg and "case 1, speed" in msg
+    n = cache_entries(cache)
+    assert n == err.value.finished and 1 <= n < plan.n_units
+    resumed = run_scan(line, plan, executor="serial", cache_dir=cache)
+    assert resumed.meta["run"]["cached"] == n and resumed.meta["run"]["computed"] == plan.n_units - n
+    same(reference, resumed)
+
+
+def test_unreadable_cache_entry_stops_the_scan_with_its_place(grid, tmp_path) -> None:
+    line, plan, _ = grid
+    cache = tmp_path / "cache"
+    run_scan(line, plan, executor="serial", cache_dir=cache)
+    entry = sorted(cache.rglob("*.npz"))[3]
+    entry.unlink()
+    entry.mkdir()  # reading it now fails with EISDIR (as an I/O error on a bad sector would)
+    with pytest.raises(ScanAbortedError) as err:
+        run_scan(line, plan, executor="serial", cache_dir=cache)
+    assert "cannot read the result cache" in str(err.value) and "Is a directory" in str(err.value)
+
+
+def test_cache_directory_that_cannot_be_created_stops_before_any_work(grid, tmp_path) -> None:
+    line, plan, _ = grid
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a directory")
+    t0 = time.perf_counter()
+    with pytest.raises(ScanAbortedError) as err:
+        run_scan(line, plan, executor="serial", cache_dir=blocker / "cache")
+    assert time.perf_counter() - t0 < 1.0  # refused before computing anything
+    assert "cannot create the result cache directory" in str(err.value)
+    assert "Not a directory" in str(err.value) and "no grid point was computed" in str(err.value)
+
+
+def test_unexpected_exception_in_a_unit_names_it_and_keeps_the_rest(grid, tmp_path) -> None:
+    line, plan, reference = grid
+    cache = tmp_path / "cache"
+    inputs = faulty(line, plan, bad=(0, 5, 0), fault="raise")
+    with pytest.raises(ScanAbortedError) as err:
+        run_units(inputs, model_digest(line), executor="serial", cache_dir=cache)
+    msg = str(err.value)
+    assert "unexpected ValueError" in msg and "boom in a grid point" in msg and "defect" in msg
+    assert f"speed {plan.speeds[5].rpm:.6g} rpm" in msg
+    assert isinstance(err.value.__cause__, ValueError)
+    assert cache_entries(cache) == 5 == err.value.finished  # units 0-4 were computed and kept
+    same(reference, run_scan(line, plan, executor="serial", cache_dir=cache))
+
+
+# ---------------------------------------------------------------------------------------------------
+# a worker process killed; a Dask worker lost
+
+
+def test_killed_worker_process_is_a_clear_error_and_the_rerun_finishes(grid, tmp_path) -> None:
+    line, plan, reference = grid
+    cache = tmp_path / "cache"
+    inputs = faulty(line, plan, bad=(0, 4, 0), fault="kill")
+    with pytest.raises(ScanAbortedError) as err:
+        run_units(inputs, model_digest(line), executor="processes", workers=2, cache_dir=cache)
+    msg = str(err.value)
+    assert "a worker process ended abruptly" in msg and "out-of-memory" in msg
+    assert "saved in the result cache" in msg and "run the same analysis again" in msg
+    assert not pool_children(), "worker processes were left running"
+    n = cache_entries(cache)
+    assert n == err.value.finished and n < plan.n_units
+    resumed = run_scan(line, plan, executor="processes", workers=2, cache_dir=cache)
+    assert resumed.meta["run"]["computed"] == plan.n_units - n
+    same(reference, resumed)
+
+
+def test_worker_process_exception_is_wrapped_with_its_grid_point(grid, tmp_path) -> None:
+    line, plan, _ = grid
+    inputs = faulty(line, plan, bad=(0, 2, 0), fault="raise")
+    with pytest.raises(ScanAbortedError) as err:
+        run_units(inputs, model_digest(line), executor="processes", workers=2, cache_dir=tmp_path / "c")
+    assert "unexpected ValueError" in str(err.value) and f"speed {plan.speeds[2].rpm:.6g} rpm" in str(
+        err.value
+    )
+    assert not pool_children()
+    cache_entries(tmp_path / "c")
+
+
+def test_lost_dask_worker_is_replaced_and_the_scan_completes_identically(grid, tmp_path) -> None:
+    pytest.importorskip("dask.distributed")
+    line, plan, reference = grid
+    marker = tmp_path / "killed-once"
+    inputs = faulty(line, plan, bad=(0, 3, 0), fault="kill-once", marker=str(marker))
+    units, stats = run_units(
+        inputs, model_digest(line), executor="dask", workers=2, cache_dir=tmp_path / "cache"
+    )
+    assert marker.exists(), "the fault was not injected"
+    # Dask noticed the dead worker, restarted it and ran its task again elsewhere
+    assert stats["computed"] == plan.n_units and all(u.ok for u in units)
+    same_units(units, reference)
+    assert cache_entries(tmp_path / "cache") == plan.n_units
+
+
+# ---------------------------------------------------------------------------------------------------
+# Ctrl-C
+
+
+@pytest.mark.parametrize("fault", ["interrupt", "numba-interrupt"])
+def test_ctrl_c_in_a_serial_scan_keeps_the_cache_and_the_rerun_resumes(grid, tmp_path, fault) -> None:
+    line, plan, reference = grid
+    cache = tmp_path / "cache"
+    inputs = faulty(line, plan, bad=(0, 3, 0), fault=fault)
+    with pytest.raises(KeyboardInterrupt):
+        run_units(inputs, model_digest(line), executor="serial", cache_dir=cache)
+    assert cache_entries(cache) == 3
+    resumed = run_scan(line, plan, executor="serial", cache_dir=cache)
+    assert resumed.meta["run"]["cached"] == 3
+    same(reference, resumed)
+
+
+def test_carries_keyboard_interrupt_follows_the_exception_chain() -> None:
+    try:
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as inner:
+            raise SystemError("returned a result with an exception set") from inner
+    except SystemError as exc:
+        assert carries_keyboard_interrupt(exc)
+    assert not carries_keyboard_interrupt(ValueError("x"))
+
+
+def test_ctrl_c_in_a_process_pool_scan_caches_running_units_and_stops_workers(grid, tmp_path) -> None:
+    line, plan, reference = grid
+    cache = tmp_path / "cache"
+    seen: list[int] = []
+
+    def ctrl_c(done: int, total: int, unit: UnitResult | None) -> None:
+        if unit is not None:
+            seen.append(done)
+            if len(seen) == 2:
+                raise KeyboardInterrupt  # as if Ctrl-C arrived while the parent waited
+
+    with pytest.raises(KeyboardInterrupt):
+        run_scan(line, plan, executor="processes", workers=2, cache_dir=cache, progress=ctrl_c)
+    assert not pool_children(), "worker processes were left running"
+    n = cache_entries(cache)
+    assert 2 <= n < plan.n_units  # the two reported, plus those that were running
+    resumed = run_scan(line, plan, executor="serial", cache_dir=cache)
+    assert resumed.meta["run"]["cached"] == n
+    same(reference, resumed)
+
+
+# ---------------------------------------------------------------------------------------------------
+# the command line: a real SIGINT, an unwritable output directory, a full disk
+
+
+CLI_SPEC = edit(
+    (
+        "speeds: {from: 300 rpm, to: 105 %, step: 15 rpm}",
+        "speeds: {from: 300 rpm, to: 750 rpm, step: 30 rpm}",
+    ),
+    ("inclinations: [5 deg]", "inclinations: [5 deg]\n  phase_step: 30 deg\n  settle_revolutions: 3"),
+)
+
+
+def _cli(args: list[str], **kw: Any) -> subprocess.Popen:
+    env = dict(os.environ, PYTHONPATH=str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    return subprocess.Popen(
+        [sys.executable, "-m", "shaftcheck", *args],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+        start_new_session=True,  # its own process group: the SIGINT goes to it and its workers only
+        **kw,
+    )
+
+
+def _sigint_after(proc: subprocess.Popen, cache: Path, entries: int, timeout: float = 120.0) -> int:
+    t0 = time.monotonic()
+    n = 0
+    while time.monotonic() - t0 < timeout and proc.poll() is None:
+        n = len(list(cache.rglob("*.npz"))) if cache.exists() else 0
+        if n >= entries:
+            break
+        time.sleep(0.02)
+    assert proc.poll() is None, "the run ended before it could be interrupted"
+    os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C in a terminal signals the whole foreground group
+    return n
+
+
+def _group_empties(pgid: int, timeout: float = 15.0) -> bool:
+    """Whether every live (non-zombie) process of group ``pgid`` is gone within ``timeout`` s (Linux
+    /proc; a zombie waiting for init to reap it is not running)."""
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout:
+        live = []
+        for d in Path("/proc").iterdir():
+            if d.name.isdigit():
+                try:
+                    fields = (d / "stat").read_text().rsplit(")", 1)[1].split()
+                except OSError:
+                    continue
+                if int(fields[2]) == pgid and fields[0] != "Z":
+                    live.append(d.name)
+        if not live:
+            return True
+        time.sleep(0.1)
+    return False
+
+
+@pytest.mark.parametrize("executor", ["serial", "processes"])
+def test_cli_ctrl_c_exits_3_with_a_message_and_the_rerun_finishes(tmp_path, executor) -> None:
+    spec = tmp_path / "vessel.yaml"
+    spec.write_text(CLI_SPEC)
+    out = tmp_path / "out"
+    args = ["run", str(spec), "--out", str(out), "--executor", executor, "--workers", "2"]
+    args += ["--format", "json", "--quiet"]
+    proc = _cli(args)
+    _sigint_after(proc, out / ".cache", entries=2)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == Exit.ANALYSIS_FAILED, err
+    assert "interrupted: finished grid points are cached; run again to resume" in err
+    assert "Traceback" not in err
+    assert not (out / "results.json").exists()  # nothing that looks like a finished run
+    assert _group_empties(proc.pid), "a process of the run (a worker) was left running"
+    n = cache_entries(out / ".cache")
+    assert n >= 2
+    rerun = _cli([*args[:-1], "--json"])
+    stdout, err = rerun.communicate(timeout=180)
+    assert rerun.returncode == Exit.OK, err
+    summary = json.loads(stdout)
+    assert summary["run"]["cached"] == n and summary["run"]["computed"] == summary["run"]["units"] - n
+
+
+@pytest.fixture(scope="module")
+def cli_spec(tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("cli")
+    spec = d / "vessel.yaml"
+    spec.write_text(
+        edit(
+            ("inclinations: [5 deg]", "inclinations: [5 deg]\n  phase_step: 90 deg\n  settle_revolutions: 2")
+        ).replace("step: 15 rpm", "step: 225 rpm")
+    )
+    return spec
+
+
+def _invoke(args: list[str]):
+    return CliRunner().invoke(app, args, catch_exceptions=True)
+
+
+@pytest.mark.parametrize("no_cache", [False, True])
+def test_cli_output_directory_that_cannot_be_created(cli_spec, tmp_path, no_cache) -> None:
+    # --out below a regular file: mkdir fails with ENOTDIR (a real refusal, also for root, which file
+    # permissions do not stop)
+    blocker = tmp_path / "a-file"
+    blocker.write_text("x")
+    out = blocker / "out"
+    args = ["run", str(cli_spec), "--out", str(out), "--executor", "serial", "--format", "json", "--quiet"]
+    res = _invoke([*args, "--no-cache"] if no_cache else args)
+    assert res.exception is None or isinstance(res.exception, SystemExit), res.exception
+    assert res.exit_code in (Exit.BAD_INPUT, Exit.ANALYSIS_FAILED), res.output
+    text = " ".join(res.output.split())  # the console wraps long lines
+    assert "Not a directory" in text and str(blocker) in text.replace(" ", ""), text
+    assert "Traceback" not in text
+    assert blocker.read_text() == "x"
+
+
+def test_cli_disk_full_when_writing_results_keeps_the_previous_results(
+    cli_spec, tmp_path, monkeypatch
+) -> None:
+    out = tmp_path / "out"
+    args = ["run", str(cli_spec), "--out", str(out), "--executor", "serial", "--format", "json,junit"]
+    first = _invoke([*args, "--quiet"])
+    assert first.exit_code == Exit.OK, first.output
+    before = (out / "results.json").read_bytes()
+    FakeDisk(capacity=4096, match="results.json").install(monkeypatch)
+    second = _invoke([*args, "--quiet", "--json"])
+    assert second.exit_code == Exit.BAD_INPUT, second.output
+    doc = json.loads(second.stdout)
+    assert doc["ok"] is False and "No space left on device" in doc["error"]
+    assert (out / "results.json").read_bytes() == before  # the older complete file, intact
+    assert not list(out.rglob("*.part"))
+    assert cache_entries(out / ".cache") > 0
