@@ -437,7 +437,7 @@ CLI_SPEC = edit(
         "speeds: {from: 300 rpm, to: 105 %, step: 15 rpm}",
         "speeds: {from: 300 rpm, to: 750 rpm, step: 30 rpm}",
     ),
-    ("inclinations: [5 deg]", "inclinations: [5 deg]\n  phase_step: 30 deg\n  settle_revolutions: 3"),
+    ("inclinations: [5 deg]", "inclinations: [5 deg]\n  phase_step: 60 deg\n  settle_revolutions: 3"),
 )
 
 

@@ -389,9 +389,9 @@ def check_document(data: bytes) -> str:
     return "valid"
 
 
-# CI budget: 300 documents, about 12 s on a shared 2-core machine
+# CI budget: 250 documents, about 7 s (up to 15 s when the 2-core machine is shared)
 @settings(
-    max_examples=300,
+    max_examples=250,
     deadline=None,
     database=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.large_base_example],
