@@ -16,8 +16,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-
-from _common import print_facts  # noqa: I001
+from _common import print_facts
 
 
 def main() -> None:
@@ -27,8 +26,8 @@ def main() -> None:
 
     from shaftcheck.model import build_model
     from shaftcheck.pipeline import make_plan, scan_inputs, single_point_plan
-    from shaftcheck.solver.run import ice_history, steady_state
     from shaftcheck.scan.unit import operating_point, settings_for
+    from shaftcheck.solver.run import ice_history, steady_state
     from shaftcheck.spec import load_spec
 
     root = Path(__file__).resolve().parent.parent
@@ -37,8 +36,11 @@ def main() -> None:
     plan = make_plan(spec, line)
     base = single_point_plan(plan, line, 1, 512.3, np.radians(5.0), 60.0, spec)
     runs = {}
-    for name, scheme, tol in (("monolithic", "monolithic", 1e-9), ("staggered 1e-9", "staggered", 1e-9),
-                              ("staggered 1e-6", "staggered", 1e-6)):
+    for name, scheme, tol in (
+        ("monolithic", "monolithic", 1e-9),
+        ("staggered 1e-9", "staggered", 1e-9),
+        ("staggered 1e-6", "staggered", 1e-6),
+    ):
         p = copy.deepcopy(base)
         p.settings["coupling"] = scheme
         p.settings["coupling_tol"] = tol
@@ -55,8 +57,10 @@ def main() -> None:
     ref = runs["monolithic"][0]
     peak = float(np.max(np.abs(ref.spring_torque)))
     print_facts()
-    print("point: main example, case 1, 512.3 rpm, phase 60 deg, beta0 5 deg; dt = "
-          f"{base.dt[0][0]:.4e} s; {ref.t.size - 1} steps")
+    print(
+        "point: main example, case 1, 512.3 rpm, phase 60 deg, beta0 5 deg; dt = "
+        f"{base.dt[0][0]:.4e} s; {ref.t.size - 1} steps"
+    )
     print(f"{'scheme':>16} {'max |dq| rad':>14} {'max |dT|/T_peak':>16} {'us/step':>9}")
     rows = []
     for name, (h, cost) in runs.items():

@@ -12,8 +12,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-
-from _common import print_facts  # noqa: I001
+from _common import print_facts
 
 
 def main() -> None:

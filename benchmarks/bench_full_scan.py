@@ -14,7 +14,7 @@ import copy
 import time
 from pathlib import Path
 
-from _common import peak_rss_mib, print_facts  # noqa: I001
+from _common import peak_rss_mib, print_facts
 
 
 def main() -> None:
@@ -47,14 +47,20 @@ def main() -> None:
     wall = time.perf_counter() - t0
     steps = float(res.steps.sum())
     print_facts()
-    print(f"       plan: {len(plan.cases)} cases x {len(plan.speeds)} speeds x {len(plan.betas)} inclinations "
-          f"x {len(plan.phases_deg)} phases = {plan.n_units} units ({t_plan:.2f} s to plan)")
+    print(
+        f"       plan: {len(plan.cases)} cases x {len(plan.speeds)} speeds x {len(plan.betas)} inclinations "
+        f"x {len(plan.phases_deg)} phases = {plan.n_units} units ({t_plan:.2f} s to plan)"
+    )
     print(f"   executor: {res.meta['run']['executor']}, {res.meta['run']['workers']} workers")
-    print(f"       wall: {wall:.1f} s for {plan.n_units} units, {steps / 1e6:.1f} M phase-steps "
-          f"({steps / wall / 1e6:.3f} M phase-steps/s)")
+    print(
+        f"       wall: {wall:.1f} s for {plan.n_units} units, {steps / 1e6:.1f} M phase-steps "
+        f"({steps / wall / 1e6:.3f} M phase-steps/s)"
+    )
     if plan.n_units != n_total:
-        print(f"extrapolated: {wall * n_total / plan.n_units:.0f} s for the whole plan of {n_total} units "
-              f"(linear in the number of units)")
+        print(
+            f"extrapolated: {wall * n_total / plan.n_units:.0f} s for the whole plan of {n_total} units "
+            f"(linear in the number of units)"
+        )
     print(f"   peak RSS: {peak_rss_mib():.0f} MiB (largest process)")
     print(f"   failures: {len(res.failures)}, stalled phases: {int(res.stalled.sum())}")
 

@@ -18,8 +18,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-
-from _common import print_facts  # noqa: I001  (script-local helper)
+from _common import print_facts
 
 
 def main() -> None:
@@ -55,7 +54,9 @@ def main() -> None:
     bodies = list(line.bodies)
     bodies[pb] = replace(bodies[pb], c_abs=bodies[pb].c_abs + c_prop)
     pm = replace(line.prime_mover, control="torque", torque_curve=((0.0, 1e9), (1e4, 1e9)))
-    line = replace(line, bodies=tuple(bodies), prime_mover=pm, propeller=replace(line.propeller, torque_at_rated=0.0))
+    line = replace(
+        line, bodies=tuple(bodies), prime_mover=pm, propeller=replace(line.propeller, torque_at_rated=0.0)
+    )
 
     # the propeller damper brakes the rotation by c_prop*w: a constant motor torque balances it, so the line
     # turns steadily at w and its deviations obey the same linear equations as openTorsion's model
@@ -86,9 +87,15 @@ def main() -> None:
     M, C, K = linear_matrices(line, 0.0, 0.0)
     n = line.n_torsional
     M, C, K = M[:n, :n], C[:n, :n], K[:n, :n]
-    # chain elements from the matrices: disks with the diagonal inertia, shafts from the off-diagonal stiffness
-    disks = [ot.Disk(i, I=float(M[i, i]), c=float(C[i, i] + sum(C[i, j] for j in range(n) if j != i))) for i in range(n)]
-    shafts = [ot.Shaft(i, i + 1, L=None, odl=None, k=float(-K[i, i + 1]), c=float(-C[i, i + 1])) for i in range(n - 1)]
+    # chain elements from the matrices: disks get the diagonal inertia, shafts the off-diagonal stiffness
+    disks = [
+        ot.Disk(i, I=float(M[i, i]), c=float(C[i, i] + sum(C[i, j] for j in range(n) if j != i)))
+        for i in range(n)
+    ]
+    shafts = [
+        ot.Shaft(i, i + 1, L=None, odl=None, k=float(-K[i, i + 1]), c=float(-C[i, i + 1]))
+        for i in range(n - 1)
+    ]
     asm = ot.Assembly(shafts, disk_elements=disks)
     t_end = float(np.median(batch.steps)) * dt
     times = np.arange(0.0, t_end + 0.5 * dt, dt)
@@ -116,7 +123,9 @@ def main() -> None:
     print_facts()
     print(f"      model: main example at beta = 0, {n} torsional coordinates, {args.rpm:g} rpm, case {case}")
     print(f"         dt: {dt:.4e} s, {int(np.median(batch.steps))} steps per run, {args.phases} phases")
-    print(f" shaftcheck: {t_ours:.3f} s for {args.phases} phases ({steps / t_ours / 1e6:.2f} M phase-steps/s)")
+    print(
+        f" shaftcheck: {t_ours:.3f} s for {args.phases} phases ({steps / t_ours / 1e6:.2f} M phase-steps/s)"
+    )
     print(f"openTorsion: {t_ot:.3f} s for {args.phases} dsim runs")
     print(f"      ratio: shaftcheck is {t_ot / t_ours:.2f}x {'faster' if t_ot > t_ours else 'slower'}")
     print(f"  agreement: max |peak difference| / peak = {agree:.2e} over {m} shafts")

@@ -26,7 +26,7 @@ from _common import print_facts
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 
-SLOW_SECONDS = 2.0  # documents that take longer are listed (the property itself allows 10 s)
+SLOW_SECONDS = 2.0  # documents that take more CPU time are listed (the property itself allows 10 s)
 
 
 def main() -> int:
@@ -56,7 +56,7 @@ def main() -> int:
     strategy = fz.labelled_documents(near_limit=not args.no_near_limit)
     tried: Counter[str] = Counter()
     outcome: Counter[str] = Counter()
-    slowest = (0.0, "", 0)
+    slowest = (0.0, "", 0, 0.0)
     failures: list[str] = []
     slow: list[str] = []
     rng = random.Random(args.seed)
@@ -83,13 +83,13 @@ def main() -> int:
                 return  # budget spent: the remaining draws of this batch are not counted
             name, data = item
             tried[name] += 1
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             outcome[fz.check_document(data)] += 1
-            dt = time.perf_counter() - t0
-            if dt > slowest[0]:
-                slowest = (dt, name, len(data))
-            if dt > SLOW_SECONDS:
-                slow.append(f"{dt:.2f} s, {name}, {len(data)} bytes, starting {data[:120]!r}")
+            dt, cpu = time.perf_counter() - t0, time.process_time() - c0
+            if cpu > slowest[0]:
+                slowest = (cpu, name, len(data), dt)
+            if cpu > SLOW_SECONDS:
+                slow.append(f"{cpu:.2f} s CPU, {name}, {len(data)} bytes, starting {data[:120]!r}")
 
         try:
             one_batch()
@@ -107,7 +107,9 @@ def main() -> int:
     for name in fz.strategies():
         print(f"{name:>24}: {tried[name]}")
     print(f"{'outcome':>11}: {outcome['valid']} valid, {outcome['invalid']} invalid (SpecError)")
-    print(f"{'slowest':>11}: {slowest[0]:.3f} s ({slowest[1]}, {slowest[2]} bytes)")
+    print(
+        f"{'slowest':>11}: {slowest[0]:.3f} s CPU, {slowest[3]:.3f} s wall ({slowest[1]}, {slowest[2]} bytes)"
+    )
     print(f"{'slow':>11}: {len(slow)} document(s) over {SLOW_SECONDS:g} s")
     for text in slow[:20]:
         print(f"  - {text}")

@@ -49,7 +49,7 @@ from shaftcheck.spec import load_spec, validate_bytes
 from shaftcheck.spec.loader import INTERNAL, MAX_FILE_BYTES
 
 FILENAME = "fuzz.yaml"
-SECONDS_PER_DOCUMENT = 10.0  # property 4 (a generous bound: the CPU may be shared)
+SECONDS_PER_DOCUMENT = 10.0  # property 4, in CPU seconds of this process (a shared CPU does not count)
 
 SEEDS: list[str] = [p.read_text(encoding="utf-8") for p in sorted(examples_dir().glob("*.yaml"))]
 SEED_DATA: list[Any] = [yaml.safe_load(t) for t in SEEDS]
@@ -329,6 +329,16 @@ def documents(near_limit: bool = False) -> st.SearchStrategy[bytes]:
 # the properties
 
 
+def _line_count(data: bytes) -> int:
+    """Lines of the document under the most generous convention. An editor counts LF (and CR) line
+    ends; YAML also counts NEL, LS and PS, and the tab check counts every ``str.splitlines`` boundary
+    (form feed, vertical tab, FS/GS/RS as well), so a position may count lines an editor does not show
+    (docs/reliability.md, open point 8). The bound checked is that a position lies inside the document
+    under one of these conventions."""
+    text = data.decode("utf-8", errors="replace")
+    return max(data.count(b"\n") + data.count(b"\r"), len(text.splitlines())) + 1
+
+
 def _check_issue(issue: Issue, n_lines: int, filename: str = FILENAME) -> None:
     assert isinstance(issue, Issue), issue
     assert issue.file == filename, issue
@@ -359,10 +369,10 @@ atexit.register(shutil.rmtree, _TMP, True)
 
 def check_document(data: bytes) -> str:
     """Assert properties 1-4 for one document; returns 'valid' or 'invalid'."""
-    n_lines = data.count(b"\n") + data.count(b"\r") + 1
-    t0 = time.perf_counter()
+    n_lines = _line_count(data)
+    t0 = time.process_time()
     spec, issues = validate_bytes(data, FILENAME)
-    assert time.perf_counter() - t0 < SECONDS_PER_DOCUMENT, "the loader took too long"
+    assert time.process_time() - t0 < SECONDS_PER_DOCUMENT, "the loader took too long"
     errors = [i for i in issues if i.severity == "error"]
     for issue in issues:
         _check_issue(issue, n_lines)
@@ -394,6 +404,7 @@ def check_document(data: bytes) -> str:
     max_examples=250,
     deadline=None,
     database=None,
+    derandomize=True,  # CI runs the same documents every time; the long run explores (benchmarks/)
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.large_base_example],
 )
 @given(data=documents())
