@@ -347,3 +347,47 @@ def test_overdamped_mode_next_to_a_damped_rigid_rotation():
     assert res.kind[0] == "rigid" and res.damping_ratios[0] is None
     assert res.damping_ratios[1] == pytest.approx(2.0, rel=1e-9)
     assert res.damped_frequencies_hz[1] == 0.0
+
+
+# ---- long lines -----------------------------------------------------------------------------------------
+
+
+def test_mac_matrix_equals_the_pairwise_definition():
+    # MAC[i, k] = |phi_i^T M x_k|^2 / (phi_i^T M phi_i * Re(x_k^H M x_k)), evaluated pair by pair
+    from shaftcheck.model.modes import mac_matrix
+
+    rng = np.random.default_rng(7)
+    n = 9
+    a = rng.normal(size=(n, n))
+    M = a @ a.T + n * np.eye(n)
+    phi = rng.normal(size=(n, 5))
+    x = rng.normal(size=(n, 7)) + 1j * rng.normal(size=(n, 7))
+    x[:, 3] = 0.0  # a zero vector: denominator 0, MAC defined as 0
+    ref = np.zeros((5, 7))
+    for i in range(5):
+        for k in range(7):
+            den = float(phi[:, i] @ M @ phi[:, i]) * float(np.real(np.conj(x[:, k]) @ M @ x[:, k]))
+            ref[i, k] = abs(phi[:, i] @ M @ x[:, k]) ** 2 / den if den > 0 else 0.0
+    np.testing.assert_allclose(mac_matrix(phi, x, M), ref, rtol=1e-12, atol=0.0)
+    assert np.all(mac_matrix(phi, x, M) <= 1.0 + 1e-12)  # Cauchy-Schwarz in the M inner product
+
+
+def test_modal_analysis_of_a_500_node_damped_chain_matches_the_closed_form():
+    # free-free uniform chain of n inertias J and n-1 springs k with stiffness-proportional damping
+    # c = a k: omega_m = 2 sqrt(k/J) sin(m pi / 2n) and zeta_m = a omega_m / 2 (Rayleigh damping,
+    # C = a K, is diagonalised by the undamped modes). Before the MAC was one matrix product this
+    # took minutes (docs/reliability.md).
+    n, J, k, a = 500, 10.0, 5e6, 2e-3
+    res = modal_analysis(chain([J] * n, [k] * (n - 1), cs=[a * k] * (n - 1)))
+    omega = 2.0 * np.sqrt(k / J) * np.sin(np.arange(n) * np.pi / (2 * n))
+    np.testing.assert_allclose(2 * np.pi * res.natural_frequencies_hz[1:], omega[1:], rtol=1e-8)
+    assert res.natural_frequencies_hz[0] == 0.0 and res.kind[0] == "rigid"
+    zeta = a * omega / 2.0
+    under = zeta < 0.99  # zeta reaches 1.41: the top modes (omega > 1000 rad/s) are overdamped
+    assert 200 < np.count_nonzero(~under) < 300  # 253 modes with zeta >= 0.99
+    got = np.array([z if z is not None else np.nan for z in res.damping_ratios])
+    np.testing.assert_allclose(got[1:], zeta[1:], rtol=1e-6)
+    wd = omega * np.sqrt(np.clip(1.0 - zeta**2, 0.0, None))
+    np.testing.assert_allclose(
+        2 * np.pi * res.damped_frequencies_hz[1:][under[1:]], wd[1:][under[1:]], rtol=1e-6
+    )

@@ -474,11 +474,23 @@ def _clean(x: float, tol: float = 1e-9) -> float:
     return 0.0 if abs(x) < tol else float(x)
 
 
-def _mac(phi: np.ndarray, x: np.ndarray, M: np.ndarray) -> float:
-    """Mass-weighted modal assurance criterion between a real mode phi and a complex vector x."""
-    num = abs(phi @ M @ x) ** 2
-    den = float(phi @ M @ phi) * float(np.real(np.conj(x) @ M @ x))
-    return float(num / den) if den > 0 else 0.0
+def mac_matrix(phi: np.ndarray, x: np.ndarray, M: np.ndarray) -> np.ndarray:
+    """Mass-weighted modal assurance criterion of every real mode against every complex vector.
+
+    MAC[i, k] = |phi_i^T M x_k|^2 / ((phi_i^T M phi_i) Re(x_k^H M x_k)), in [0, 1]; 0 where a
+    denominator is not positive. ``phi`` is n x m (real modes as columns), ``x`` n x p (complex), M the
+    symmetric mass matrix. One matrix product each, so O(n^2 (m + p)) rather than a loop over pairs.
+    (Allemang, "The modal assurance criterion - twenty years of use and abuse", Sound and Vibration
+    37(8), 2003, eq. 1, with the mass matrix as weight.)
+    """
+    Mx = M @ x
+    num = np.abs(phi.T @ Mx) ** 2
+    den = (
+        np.einsum("ij,ij->j", phi, M @ phi)[:, None] * np.real(np.einsum("ij,ij->j", np.conj(x), Mx))[None, :]
+    )
+    out = np.zeros(num.shape)
+    np.divide(num, den, out=out, where=den > 0)
+    return out
 
 
 def damped_modes(
@@ -500,8 +512,8 @@ def damped_modes(
     lam, vec = eig(A)
     scale = max(float(np.max(np.abs(lam))), 1.0)
     cand = [k for k in range(2 * n) if lam[k].imag > 1e-12 * scale or abs(lam[k].imag) <= 1e-12 * scale]
-    mac = np.array([[_mac(phi[:, i], vec[:n, k], M) for k in cand] for i in range(n)])
-    rows, cols = linear_sum_assignment(-mac)
+    mac_all = mac_matrix(phi, vec[:n, :], M)  # n x 2n
+    rows, cols = linear_sum_assignment(-mac_all[:, cand])
     wd = np.zeros(n)
     zeta: list[float | None] = [None] * n
     used = {cand[c] for c in cols}
@@ -512,7 +524,7 @@ def damped_modes(
         free = [kk for kk in real if kk not in used and kk != k]
         if not free:
             return None
-        best = max(free, key=lambda kk: _mac(phi[:, i], vec[:n, kk], M))
+        best = max(free, key=lambda kk: mac_all[i, kk])
         used.add(best)
         return best
 
