@@ -16,6 +16,7 @@ import numpy as np
 
 from shaftcheck import excitation as exc
 from shaftcheck._version import __version__
+from shaftcheck.errors import ModelError
 from shaftcheck.model.compiled import coordinate_speed_ratios, system_arrays
 from shaftcheck.model.shaftline import ShaftLine
 from shaftcheck.scan.plan import (
@@ -24,6 +25,7 @@ from shaftcheck.scan.plan import (
     RPM,
     CasePlan,
     ScanPlan,
+    SpeedPoint,
     automatic_dt,
     merge_speeds,
     phases,
@@ -58,15 +60,76 @@ def _betas(spec: Spec, line: ShaftLine) -> list[float]:
 def highest_frequency(spec: Spec, line: ShaftLine, betas: list[float]) -> float:
     """Highest natural frequency retained for the automatic time step [Hz]: the highest mode of the
     linearised line over the inclinations, or ``analysis.max_frequency`` when that is lower."""
+    return highest_modes(spec, line, betas)[0]
+
+
+def highest_modes(spec: Spec, line: ShaftLine, betas: list[float]) -> tuple[float, float, float, str]:
+    """(retained f_max, highest natural frequency, the next one down [Hz], the spring dominating the
+    highest mode) over the inclinations. The retained f_max is the highest natural frequency, or
+    ``analysis.max_frequency`` when that is lower."""
     from shaftcheck.model.modes import modal_analysis
 
-    f = 0.0
+    top, below, dominant = 0.0, 0.0, "-"
     for b in betas:
         res = modal_analysis(line, beta=b if line.joints else None)
-        f = max(f, float(np.max(res.natural_frequencies_hz)))
+        f = np.asarray(res.natural_frequencies_hz, dtype=float)
+        m = int(np.argmax(f))
+        if f[m] > top:
+            top, dominant = float(f[m]), res.dominant[m]
+            below = float(np.max(np.delete(f, m), initial=0.0))
+    f_max = top
     if spec.analysis.max_frequency is not None:
-        f = min(f, float(spec.analysis.max_frequency))
-    return f
+        f_max = min(f_max, float(spec.analysis.max_frequency))
+    return f_max, top, below, dominant
+
+
+# The largest number of time steps per ice pulse a plan may ask for: the schema's own upper bound on
+# analysis.steps_per_pulse. More means a (near-)rigid spring forces a step orders of magnitude below
+# what the ice pulse needs: hours to days per grid point with no gain in the response of interest.
+MAX_STEPS_PER_PULSE = 100_000
+
+
+def check_step_count(
+    dt: list[list[float]],
+    cases: list[CasePlan],
+    speeds: list[SpeedPoint],
+    auto: bool,
+    modes: tuple[float, float, float, str] | None,
+) -> None:
+    """Refuse a plan whose time step gives more than MAX_STEPS_PER_PULSE steps per ice pulse.
+
+    The pulse of case c at propeller speed n lasts alpha_c / n [s] (alpha_c the contact angle [rad],
+    n [rad/s]); the count is that duration over dt [s]. Raises ModelError naming the worst case and
+    speed, the frequency that forced the step and the spring behind it, and the two remedies.
+    """
+    worst = (0.0, 0, 0)
+    for ci, cp in enumerate(cases):
+        for si, sp in enumerate(speeds):
+            n = (cp.alpha / sp.prop_speed) / dt[ci][si]
+            if n > worst[0]:
+                worst = (n, ci, si)
+    n, ci, si = worst
+    if n <= MAX_STEPS_PER_PULSE * (1 + 1e-12):  # round-off of pulse / dt
+        return
+    where = f"case {cases[ci].case} at {speeds[si].rpm:.6g} rpm"
+    if not auto:
+        raise ModelError(
+            f"analysis.dt = {dt[ci][si]:.4g} s gives {n:.3g} time steps per ice pulse ({where}), more than "
+            f"{MAX_STEPS_PER_PULSE}: a run would take days; use 'auto' or a larger step"
+        )
+    f_max, top, below, dominant = modes or (0.0, 0.0, 0.0, "-")
+    head = f"the automatic time step {dt[ci][si]:.3g} s gives {n:.3g} steps per ice pulse ({where}), "
+    head += "more than "
+    if f_max < top:  # analysis.max_frequency is set, but not low enough
+        raise ModelError(
+            f"{head}{MAX_STEPS_PER_PULSE}: it resolves analysis.max_frequency = {f_max:.4g} Hz; set it lower "
+            f"(the line's modes reach {top:.4g} Hz, the highest dominated by '{dominant}')"
+        )
+    raise ModelError(
+        f"{head}{MAX_STEPS_PER_PULSE}: it follows the highest natural frequency, {top:.4g} Hz, a mode "
+        f"dominated by '{dominant}', which is practically rigid; set analysis.max_frequency below it (the "
+        f"next mode down is at {below:.4g} Hz) or merge the inertias at the ends of '{dominant}' into one"
+    )
 
 
 def speed_grid(
@@ -166,8 +229,10 @@ def make_plan(spec: Spec, line: ShaftLine, quick: bool = False) -> ScanPlan:
         for r, k, lab in speeds_raw
     ]
     a = spec.analysis
+    modes = None
     if a.dt == "auto":
-        f_max = highest_frequency(spec, line, betas)
+        modes = highest_modes(spec, line, betas)
+        f_max = modes[0]
         dt = [
             [
                 automatic_dt(f_max, cp.alpha, sp.prop_speed, a.steps_per_period, a.steps_per_pulse)
@@ -178,6 +243,7 @@ def make_plan(spec: Spec, line: ShaftLine, quick: bool = False) -> ScanPlan:
     else:
         f_max = 0.0
         dt = [[float(a.dt) for _ in speeds] for _ in cases]
+    check_step_count(dt, cases, speeds, a.dt == "auto", modes)
     torque_scale = max(q_max, q_rated, 1.0)
     settings = {
         "coupling": a.coupling,

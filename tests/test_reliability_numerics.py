@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 from test_reliability_models import SPEC, edit, small_plan
 
-from shaftcheck.errors import ConvergenceError
+from shaftcheck.errors import ConvergenceError, PointInfo
 from shaftcheck.model import build_model
 from shaftcheck.pipeline import make_plan, run_scan, scan_inputs
 from shaftcheck.scan.plan import ScanPlan
@@ -145,6 +145,16 @@ def test_beta_excursion_is_a_typed_error_naming_phase_and_time(change) -> None:
         at = located(f["message"], plan, s)
         assert at["phase"] in plan.phases_deg  # it happened during the ice sequence of that phase
         assert at["t"] > 0.0 and at["step"] > 0
+        # the structured fields say the same, and the detail names the joint and the angle it reached
+        assert (f["phase_deg"], f["step"]) == (at["phase"], at["step"])
+        assert f["time_s"] == pytest.approx(at["t"], rel=1e-5)
+        m = re.match(
+            r"a joint inclination left \(0, 45\) deg: joint 'UJ1' reached (-?[\d.e+-]+) deg", f["detail"]
+        )
+        assert m, f["detail"]
+        reached = float(m.group(1))
+        assert reached >= 45.0 or reached <= 0.0  # outside the range, by the step that left it
+        assert abs(reached - (45.0 if reached > 0 else 0.0)) < 10.0  # just outside, not a wild value
     assert_no_nan(result)
 
 
@@ -182,15 +192,23 @@ def test_stalled_propeller_is_flagged_in_the_scan_result_and_the_verdict() -> No
 
 
 def test_partly_failed_scan_keeps_the_good_points_and_reports_analysis_failed() -> None:
-    # a dynamic joint scanned at 0 and 5 deg: the 0-deg units fail (typed), the 5-deg ones compute
-    spec = load_spec_text(edit(("inclinations: [5 deg]", "inclinations: [0 deg, 5 deg]")), "vessel.yaml")
+    # a dynamic joint scanned at 0 and 5 deg: the 0-deg units fail (typed), the 5-deg ones compute.
+    # The spec refuses beta0 = 0 for a dynamic joint (tests/test_reliability_models.py), so the plan is
+    # edited behind its back: the solver must still fail typed, at the first step, before the ice
+    spec = load_spec_text(SPEC, "vessel.yaml")
     line = build_model(spec)
     full = make_plan(spec, line)
     plan = small_plan(full)
-    plan.betas = list(full.betas)
+    plan.betas = [0.0, *full.betas]
     result = run_scan(line, plan, executor="serial")
     assert result.ok[:, :, 1].all() and not result.ok[:, :, 0].any()
     assert [f["beta0_deg"] for f in result.failures] == [0.0, 0.0]
+    for f in result.failures:  # structured location: before the ice (no phase), at step 0
+        assert f["kind"] == "InclinationRangeError" and f["phase_deg"] is None and f["step"] == 0
+        assert 0.0 < f["time_s"] <= plan.dt[0][0] * (1 + 1e-12)
+        assert f["detail"].startswith("a joint inclination left (0, 45) deg: joint 'UJ1' reached")
+        at = PointInfo(f["case"], f["speed_rpm"], None, f["beta0_deg"], f["time_s"], f["step"]).describe()
+        assert f["message"] == f"inclination out of range: {f['detail']} [{at}]"
     worst = result.worst(1)
     assert worst["beta_index"] == 1  # the failed slots (zeros) are never the worst point
     assert worst["value"] == pytest.approx(float(result.peak_abs()[:, :, 1, :, 1].max()), rel=1e-15)
@@ -203,3 +221,28 @@ def test_partly_failed_scan_keeps_the_good_points_and_reports_analysis_failed() 
     assert "2 of 4 grid point(s) did not complete" in v["summary"]
     errors = [n for n in v["notices"] if n["kind"] == "analysis"]
     assert len(errors) == 2 and all("InclinationRangeError" == n["error_kind"] for n in errors)
+
+
+# ---------------------------------------------------------------------------------------------------
+# the static equilibrium before the run
+
+
+def test_static_equilibrium_failure_names_the_grid_point_and_the_coordinate() -> None:
+    # forced: a zero tolerance on the Newton correction can never be met, so the static equilibrium
+    # before the run (shaftcheck.solver.run.static_start) gives up after its 50 iterations. The error
+    # must say where (case, speed, beta0) and what (the residual and the coordinate it sits on).
+    spec = load_spec_text(SPEC, "vessel.yaml")
+    line = build_model(spec)
+    plan = small_plan(make_plan(spec, line))
+    plan.settings["tol_q"] = 0.0
+    result = run_scan(line, plan, executor="serial")
+    assert not result.ok.any() and len(result.failures) == plan.n_units
+    names = {b.name for b in line.bodies}
+    for s, f in enumerate(result.failures):
+        assert f["kind"] == "ConvergenceError" and f["phase_deg"] is None, f
+        assert f["detail"].startswith("static equilibrium at the operating speed did not converge"), f
+        m = re.search(r"largest residual torque ([\d.e+-]+) N\*m at '([^']+)'", f["detail"])
+        assert m and (m.group(2) in names or m.group(2).startswith("beta ")), f
+        assert f"speed {plan.speeds[s].rpm:.6g} rpm" in f["message"] and "case 1" in f["message"], f
+        assert f"beta0 {math.degrees(plan.betas[0]):.6g} deg" in f["message"], f
+    assert_no_nan(result)

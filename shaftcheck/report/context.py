@@ -1441,14 +1441,16 @@ class DossierBuilder:
         t_fail = (
             self.n.table(
                 "Grid points that failed (their slots are absent from every envelope).",
-                ["case", "speed [rpm]", "β0 [deg]", "kind", "message"],
+                ["case", "speed [rpm]", "β0 [deg]", "phase [deg]", "t [s]", "kind", "message"],
                 [
                     [
                         str(f.get("case")),
                         fixed(f.get("speed_rpm"), 1),
                         num(f.get("beta0_deg"), 3),
+                        "steady state" if f.get("phase_deg") is None else fixed(f.get("phase_deg"), 0),
+                        num(f.get("time_s"), 4),
                         f.get("kind", ""),
-                        f.get("message", ""),
+                        f.get("detail", f.get("message", "")),
                     ]
                     for f in failures
                 ],

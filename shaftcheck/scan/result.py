@@ -121,7 +121,11 @@ class ScanResult:
                         "case": plan.cases[c].case,
                         "speed_rpm": plan.speeds[s].rpm,
                         "beta0_deg": math.degrees(plan.betas[b]),
+                        "phase_deg": u.error_at.get("phase_deg"),
+                        "time_s": u.error_at.get("time_s"),
+                        "step": u.error_at.get("step"),
                         "kind": u.error_kind,
+                        "detail": u.error_at.get("detail", u.error),
                         "message": u.error,
                     }
                 )

@@ -37,6 +37,9 @@ class UnitResult:
     ok: bool
     error: str = ""
     error_kind: str = ""
+    # where inside the unit a failure happened: phase_deg, time_s, step (None when not known), detail
+    # (the message without the location)
+    error_at: dict[str, Any] = field(default_factory=dict)
     spring_max: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     spring_min: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     time_of_absmax: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
@@ -83,6 +86,7 @@ class UnitResult:
             "ok": self.ok,
             "error": self.error,
             "error_kind": self.error_kind,
+            "error_at": dict(self.error_at),
             **{k: getattr(self, k) for k in self.SCALARS},
         }
         d["meta"] = meta
@@ -98,6 +102,7 @@ class UnitResult:
             ok=bool(meta["ok"]),
             error=str(meta["error"]),
             error_kind=str(meta["error_kind"]),
+            error_at=dict(meta.get("error_at") or {}),
         )
         for k in UnitResult.ARRAYS:
             setattr(u, k, np.asarray(d[k]))
@@ -160,7 +165,19 @@ def run_unit(
         batch = ice_batch(sysb, op, st, steady, ice, where(plan, c, s, b))
     except AnalysisError as exc:
         return UnitResult(
-            c, s, b, ok=False, error=str(exc), error_kind=type(exc).__name__, seconds=time.perf_counter() - t0
+            c,
+            s,
+            b,
+            ok=False,
+            error=str(exc),
+            error_kind=type(exc).__name__,
+            error_at={
+                "phase_deg": exc.where.phase_deg,
+                "time_s": exc.where.time_s,
+                "step": exc.where.step,
+                "detail": exc.detail,
+            },
+            seconds=time.perf_counter() - t0,
         )
     total_steps = int(batch.steps.sum()) + steady.steps
     newton = float(batch.newton_iterations.sum() + steady.newton_iterations)

@@ -676,6 +676,12 @@ def integrate(
             q = qn
             v = vn
             t += h
+            if st == ST_BETA_RANGE:  # the envelopes keep the excursion, so that the error can name it
+                for j in range(nj):
+                    bc = joint_i[j, J_BCOORD]
+                    if bc >= 0:
+                        beta_max[j] = max(beta_max[j], q[bc])
+                        beta_min[j] = min(beta_min[j], q[bc])
             break
         q = qn
         v = vn

@@ -146,6 +146,26 @@ def _fixed_mask(sysa: SystemArrays) -> np.ndarray:
     return fixed
 
 
+def beta_excursion(
+    sysa: SystemArrays, beta_max: np.ndarray, beta_min: np.ndarray, beta_limit: float = nm.BETA_MAX
+) -> str:
+    """Which joint left (0, beta_limit) and the inclination it reached, as message text.
+
+    beta_max, beta_min [rad] are the per-joint envelopes of the failed run (they include the step that
+    left the range); joints without a dynamic inclination are skipped."""
+    names = sysa.names.get("joints", [])
+    parts = []
+    for j in range(sysa.joint_i.shape[0]):
+        if int(sysa.joint_i[j, 2]) < 0:
+            continue
+        name = names[j] if j < len(names) else f"joint {j}"
+        if beta_max[j] >= beta_limit:
+            parts.append(f"joint '{name}' reached {math.degrees(float(beta_max[j])):.4g} deg")
+        elif beta_min[j] <= 0.0:
+            parts.append(f"joint '{name}' reached {math.degrees(float(beta_min[j])):.4g} deg")
+    return ": " + ", ".join(parts) if parts else ""
+
+
 def _raise_status(status: int, t: float, step: int, where: PointInfo | None, extra: str = "") -> None:
     info = where or PointInfo()
     info = PointInfo(info.case, info.speed_rpm, info.phase_deg, info.beta0_deg, t, step, dict(info.extra))
@@ -173,11 +193,13 @@ def _tols(settings: SolverSettings) -> tuple[float, float]:
     return settings.tol_q, settings.tol_r * settings.torque_scale
 
 
-def static_start(sysa: SystemArrays, op: OperatingPoint, settings: SolverSettings) -> np.ndarray:
+def static_start(
+    sysa: SystemArrays, op: OperatingPoint, settings: SolverSettings, where: PointInfo | None = None
+) -> np.ndarray:
     """Initial angles: rigid rotation at the operating speed, twisted to equilibrium with the mean torques.
 
     Newton on the quasi-static residual (inertia terms dropped) with the prime-mover coordinate held;
-    returns q at t = 0 (prime-mover angle 0)."""
+    returns q at t = 0 (prime-mover angle 0). ``where`` (case, speed, beta0) goes into the errors."""
     n = sysa.n
     q = np.zeros(n)
     q[sysa.beta_mask] = sysa.joint_f[sysa.joint_i[:, 2] >= 0, 1] if sysa.beta_mask.any() else 0.0
@@ -198,12 +220,20 @@ def static_start(sysa: SystemArrays, op: OperatingPoint, settings: SolverSetting
         try:
             dq = np.linalg.solve(Kf, -r)
         except np.linalg.LinAlgError as exc:
-            raise AnalysisError(f"static equilibrium: singular stiffness ({exc})") from None
+            raise AnalysisError(f"static equilibrium: singular stiffness ({exc})", where) from None
         q[free] += dq
         if np.max(np.abs(dq)) < tq and np.max(np.abs(r)) < max(tr, 1e-6):
             break
     else:
-        raise ConvergenceError("static equilibrium at the operating speed did not converge")
+        k = int(np.argmax(np.abs(r)))
+        names = [c for c, f in zip(sysa.names.get("coordinates", []), free, strict=False) if f]
+        at = f" at '{names[k]}'" if k < len(names) else ""
+        raise ConvergenceError(
+            "static equilibrium at the operating speed did not converge in 50 Newton iterations "
+            f"(largest residual torque {float(np.abs(r[k])):.4g} N*m{at}, last correction "
+            f"{float(np.max(np.abs(dq))):.3g} rad, tolerance {tq:.3g} rad)",
+            where,
+        )
     return q
 
 
@@ -224,7 +254,7 @@ def steady_state(
     sysa = sysa.with_loads(w_ref=op.motor_speed, t_ff=op.feedforward_torque, q0=op.q0, w0=op.w0)
     args = sysa.args()
     fixed = _fixed_mask(sysa)
-    q0 = static_start(sysa, op, settings)
+    q0 = static_start(sysa, op, settings, where)
     v0 = op.coordinate_speeds.copy()
     ice = IceInput.none()
     ice_arr = ice.stacked()
@@ -261,7 +291,7 @@ def steady_state(
         -1e300,
     )
     res = nm.integrate(q0, v0, a0, 0.0, 0.0, 0.0, dt, n_settle, *common, 0, np.zeros(0))
-    _check(res, where)
+    _check(res, where, sysa=sysa)
     q, v, a, z, e, t = res[0], res[1], res[2], res[3], res[4], res[5]
     steps = int(res[6])
     newton = int(res[17])
@@ -275,7 +305,7 @@ def steady_state(
     for rev in range(2):
         target = np.array([(start + rev + 1) * 2 * math.pi])
         res = nm.integrate(q, v, a, z, e, t, dt, 3 * n_rev, *common, 0, target, 0.0, True)
-        _check(res, where)
+        _check(res, where, sysa=sysa)
         if res[R_SNAP_Q].shape[0] != 1:
             raise AnalysisError("the reference body did not complete a revolution (steady state)", where)
         q, v, a = res[0], res[1], res[2]
@@ -294,7 +324,7 @@ def steady_state(
     order = np.argsort(phases, kind="stable")
     targets = base + phases[order]
     res = nm.integrate(q, v, a, z, e, t, dt, 3 * n_rev, *common, 0, targets, 0.0, True)
-    _check(res, where)
+    _check(res, where, sysa=sysa)
     if res[R_SNAP_Q].shape[0] != targets.size:
         raise AnalysisError("not every ice start phase was reached in the snapshot revolution", where)
     inv = np.empty_like(order)
@@ -326,10 +356,15 @@ def steady_state(
     )
 
 
-def _check(res: tuple, where: PointInfo | None, t_offset: float = 0.0) -> None:
+def _check(
+    res: tuple, where: PointInfo | None, t_offset: float = 0.0, sysa: SystemArrays | None = None
+) -> None:
     status = int(res[7])
     if status not in (nm.ST_OK, nm.ST_STALLED):
-        _raise_status(status, float(res[5]) + t_offset, int(res[8]), where)
+        extra = ""
+        if status == nm.ST_BETA_RANGE and sysa is not None:
+            extra = beta_excursion(sysa, res[12], res[13])
+        _raise_status(status, float(res[5]) + t_offset, int(res[8]), where, extra)
 
 
 def ice_batch(
@@ -383,8 +418,9 @@ def ice_batch(
         info = PointInfo(
             info.case, info.speed_rpm, math.degrees(steady.phases[p]), info.beta0_deg, None, None
         )
+        extra = beta_excursion(sysa, out[3][p], out[4][p]) if status[p] == nm.ST_BETA_RANGE else ""
         _raise_status(
-            int(status[p]), float(out[9][p]), int(out[12][p]), info, f" ({bad.size} phase(s) failed)"
+            int(status[p]), float(out[9][p]), int(out[12][p]), info, f"{extra} ({bad.size} phase(s) failed)"
         )
     return BatchResult(
         phases=steady.phases.copy(),
@@ -464,7 +500,7 @@ def ice_history(
         record_every,
         np.zeros(0),
     )
-    _check(res, where)
+    _check(res, where, sysa=sysa)
     stalled = int(res[7]) == nm.ST_STALLED
     hq, hv = res[21], res[22]
     speeds = np.zeros((hq.shape[0], sysa.body_i.shape[0]))
@@ -573,7 +609,7 @@ def march(
         np.zeros(0),
         ice_time_speed,
     )
-    _check(res, None)
+    _check(res, None, sysa=sysa)
     hx = res[24]
     hist = History(
         t=res[20],

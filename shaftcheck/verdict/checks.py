@@ -127,6 +127,9 @@ def check_record(
     }
 
 
+FAILURE_POINT_KEYS = ("case", "speed_rpm", "beta0_deg", "phase_deg", "time_s", "step")
+
+
 def notice(kind: str, severity: str, message: str, clause: str | None = None, **extra: Any) -> dict[str, Any]:
     """A notice of the verdict (severity 'error', 'warning' or 'info')."""
     return {"kind": kind, "severity": severity, "message": message, "clause": clause, **extra}
@@ -522,7 +525,7 @@ def evaluate(
                 "error",
                 f"grid point failed: {f['message']}",
                 None,
-                point={k: f.get(k) for k in ("case", "speed_rpm", "beta0_deg")},
+                point={k: f.get(k) for k in FAILURE_POINT_KEYS},
                 error_kind=f.get("kind"),
             )
         )

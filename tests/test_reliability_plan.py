@@ -1,0 +1,106 @@
+"""The plan refuses a time step that would make a run endless (docs/reliability.md, degenerate models).
+
+A (near-)rigid spring puts a natural frequency orders of magnitude above the others; the automatic
+step follows it (shaftcheck.scan.plan.automatic_dt: 1 / (steps_per_period f_max)) and a grid point
+would need hundreds of millions of steps. ``make_plan`` refuses more than 100 000 steps per ice pulse
+(the schema's own upper bound on ``analysis.steps_per_pulse``) with a ModelError (exit 2) that names the
+spring and the two remedies. Expected values: the step-count formula pulse / dt with the pulse
+alpha / n (FSICR 2017 Table 606.3 contact angles), and the two-inertia closed form for the stiff mode.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+from test_reliability_models import K_SHAFT, edit
+from typer.testing import CliRunner
+
+from shaftcheck.cli import app
+from shaftcheck.errors import ModelError
+from shaftcheck.model import build_model
+from shaftcheck.pipeline import MAX_STEPS_PER_PULSE, check_step_count, make_plan
+from shaftcheck.resources import examples_dir
+from shaftcheck.scan.plan import CasePlan, speed_point
+from shaftcheck.spec import load_spec, load_spec_text
+
+RIGID = ("k: 1.5 MN*m/rad, damping: {psi: 0.9}", f"k: {1e9 * K_SHAFT:.6e} N*m/rad")
+
+
+def test_near_rigid_coupling_with_the_automatic_step_is_refused_naming_the_spring() -> None:
+    spec = load_spec_text(edit(RIGID), "vessel.yaml")
+    line = build_model(spec)
+    with pytest.raises(ModelError) as err:
+        make_plan(spec, line)
+    msg = str(err.value)
+    # the stiff mode: the motor (J1 = 40 kg*m^2) against everything rigidly behind the coupling up to
+    # the propeller shaft: secondary 1.2, both yokes 0.45 + 0.45 (the joint is a kinematic, rigid
+    # link), spider polar 0.024 and half the shaft's own rho pi d^4 L / 32 = 0.585 kg*m^2, so
+    # J2 = 2.417; two-inertia closed form f = sqrt(k (1/J1 + 1/J2)) / 2 pi. The propeller behind the
+    # soft shaft barely takes part (its frequency is 10^4 times lower).
+    k = 1e9 * K_SHAFT
+    j2 = 1.2 + 0.45 + 0.45 + 0.024 + 0.5 * 7850 * math.pi * 0.150**4 * 1.5 / 32
+    f_stiff = math.sqrt(k * (1 / 40.0 + 1 / j2)) / (2 * math.pi)
+    top = float(msg.split("highest natural frequency, ")[1].split(" Hz")[0])
+    assert top == pytest.approx(f_stiff, rel=1e-3)  # 4 significant digits in the message
+    assert "a mode dominated by 'coupling'" in msg
+    assert "set analysis.max_frequency below it (the next mode down is at" in msg
+    assert "merge the inertias at the ends of 'coupling'" in msg
+    assert f"more than {MAX_STEPS_PER_PULSE}" in msg and "case 1 at 300 rpm" in msg
+
+
+def test_max_frequency_too_high_is_refused_and_a_low_enough_one_is_accepted() -> None:
+    high = edit(RIGID, ("inclinations: [5 deg]", "inclinations: [5 deg]\n  max_frequency: 1 MHz"))
+    spec = load_spec_text(high, "vessel.yaml")
+    line = build_model(spec)
+    with pytest.raises(ModelError, match=r"it resolves analysis.max_frequency = 1e\+06 Hz; set it lower"):
+        make_plan(spec, line)
+    ok = edit(RIGID, ("inclinations: [5 deg]", "inclinations: [5 deg]\n  max_frequency: 500 Hz"))
+    spec = load_spec_text(ok, "vessel.yaml")
+    plan = make_plan(spec, build_model(spec))
+    assert plan.f_max == pytest.approx(500.0)
+
+
+def test_explicit_tiny_step_is_refused() -> None:
+    text = edit(("inclinations: [5 deg]", "inclinations: [5 deg]\n  dt: 1e-9"))
+    spec = load_spec_text(text, "vessel.yaml")
+    with pytest.raises(ModelError, match=r"analysis.dt = 1e-09 s gives .* time steps per ice pulse"):
+        make_plan(spec, build_model(spec))
+
+
+def test_step_count_limit_is_exact() -> None:
+    # one case with a 90 deg pulse at 600 rpm: the pulse lasts (pi/2) / (20 pi) = 0.025 s
+    case = CasePlan(
+        case=1, q_max=1.0, cq=0.75, alpha=math.pi / 2, n_q=2.0, trains=1, train_shift=0.0, blades=4
+    )
+    speed = speed_point(600.0, "range", "600 rpm", 1.0, 1.0, 600.0 * math.pi / 30, None)
+    pulse = (math.pi / 2) / (600.0 * math.pi / 30)
+    check_step_count([[pulse / MAX_STEPS_PER_PULSE]], [case], [speed], True, None)  # exactly the limit
+    with pytest.raises(ModelError, match=r"1e\+05 steps per ice pulse \(case 1 at 600 rpm\)"):
+        check_step_count([[pulse / MAX_STEPS_PER_PULSE * (1 - 1e-3)]], [case], [speed], True, None)
+
+
+def test_examples_are_far_below_the_limit() -> None:
+    # the shipped examples need at most ~3 000 steps per pulse: the limit leaves a factor > 30
+    for path in sorted(examples_dir().glob("*.yaml")):
+        spec = load_spec(path)
+        plan = make_plan(spec, build_model(spec))
+        worst = max(
+            (cp.alpha / sp.prop_speed) / plan.dt[i][j]
+            for i, cp in enumerate(plan.cases)
+            for j, sp in enumerate(plan.speeds)
+        )
+        assert worst < MAX_STEPS_PER_PULSE / 30, (path.name, worst)
+
+
+def test_cli_run_refuses_the_near_rigid_line_with_exit_2_before_any_work(tmp_path: Path) -> None:
+    path = tmp_path / "vessel.yaml"
+    path.write_text(edit(RIGID), encoding="utf-8")
+    out = tmp_path / "out"
+    res = CliRunner().invoke(app, ["run", str(path), "--out", str(out), "--json"])
+    assert res.exit_code == 2, res.output
+    doc = json.loads(res.stdout)
+    assert doc["ok"] is False and doc["exit_code"] == 2 and "practically rigid" in doc["error"]
+    assert not (out / "results.json").exists()
