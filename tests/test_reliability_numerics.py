@@ -246,3 +246,19 @@ def test_static_equilibrium_failure_names_the_grid_point_and_the_coordinate() ->
         assert f"speed {plan.speeds[s].rpm:.6g} rpm" in f["message"] and "case 1" in f["message"], f
         assert f"beta0 {math.degrees(plan.betas[0]):.6g} deg" in f["message"], f
     assert_no_nan(result)
+
+
+def test_extremely_soft_coupling_computes_and_the_ice_stalls_the_almost_free_propeller() -> None:
+    # 10 N*m/rad: the mean torque twists the coupling by about 800 rad, which the linear coupling law
+    # allows; the propeller is then almost decoupled from the motor. At 300 rpm its kinetic energy
+    # (J omega^2 / 2 with the shaft, yoke and propeller inertia) is far below what the first impacts
+    # take, so it stops (a stall, flagged, not an error); at the top speed it slows but keeps turning.
+    spec = load_spec_text(edit(("k: 1.5 MN*m/rad", "k: 10 N*m/rad")), "vessel.yaml")
+    line = build_model(spec)
+    plan = small_plan(make_plan(spec, line))
+    result = run_scan(line, plan, executor="serial")
+    assert result.ok.all() and not result.failures
+    assert result.stalled[0, 0, 0].all() and not result.stalled[0, 1, 0].any()
+    top = plan.speeds[1].prop_speed
+    assert (result.prop_speed_min[0, 1, 0] > 0.2 * top).all() and (result.prop_speed_min[0, 1, 0] < top).all()
+    assert_no_nan(result)
