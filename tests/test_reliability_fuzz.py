@@ -19,8 +19,9 @@ Properties checked for every document (:func:`check_document`):
 1. ``validate_bytes`` returns ``(spec, issues)`` and never raises; ``spec is None`` exactly when there is
    an error; a document that validates has only warnings and finite numbers.
 2. ``load_spec`` on the same bytes in a file raises nothing but SpecError, carrying the same errors.
-3. Every issue has a location: the file name, 1 <= line <= lines in the file + 1, col >= 1, a field path
-   or '<document>', a non-empty message, a known severity, and is never the loader's internal-error
+3. Every issue has a location inside the document as an editor shows it (lines end at LF, CRLF or CR
+   only): 1 <= line <= lines of the file, 1 <= col <= characters of that line + 1; a field path or
+   '<document>', a non-empty message, a known severity, and it is never the loader's internal-error
    fallback (which would mean an unexpected exception inside the loader).
 4. Bounded effort: one document is answered in under 10 s (alias bombs and deep nesting are refused
    before anything walks them; a typical document takes a few ms).
@@ -33,6 +34,7 @@ from __future__ import annotations
 import atexit
 import math
 import os
+import re
 import shutil
 import tempfile
 import time
@@ -47,6 +49,7 @@ from shaftcheck.errors import Issue, SpecError
 from shaftcheck.resources import examples_dir
 from shaftcheck.spec import load_spec, validate_bytes
 from shaftcheck.spec.loader import INTERNAL, MAX_FILE_BYTES
+from shaftcheck.spec.yamlpos import MAX_NODES
 
 FILENAME = "fuzz.yaml"
 SECONDS_PER_DOCUMENT = 10.0  # property 4, in CPU seconds of this process (a shared CPU does not count)
@@ -329,21 +332,21 @@ def documents(near_limit: bool = False) -> st.SearchStrategy[bytes]:
 # the properties
 
 
-def _line_count(data: bytes) -> int:
-    """Lines of the document under the most generous convention. An editor counts LF (and CR) line
-    ends; YAML also counts NEL, LS and PS, and the tab check counts every ``str.splitlines`` boundary
-    (form feed, vertical tab, FS/GS/RS as well), so a position may count lines an editor does not show
-    (docs/reliability.md, open point 8). The bound checked is that a position lies inside the document
-    under one of these conventions."""
-    text = data.decode("utf-8", errors="replace")
-    return max(data.count(b"\n") + data.count(b"\r"), len(text.splitlines())) + 1
+def _editor_lines(data: bytes) -> list[int]:
+    """Characters of each line of the document as an editor shows it: lines end at LF, CRLF or a lone
+    CR and nowhere else (not at NEL, LS, PS, form feed, vertical tab or FS/GS/RS, which YAML or
+    ``str.splitlines`` also count; docs/reliability.md open point 8). The text is decoded as the loader
+    decodes it (UTF-8, a leading BOM dropped); bytes that are not UTF-8 become U+FFFD, which leaves the
+    text before the first bad byte, where the loader reports it, unchanged."""
+    text = data.decode("utf-8-sig", errors="replace")
+    return [len(line) for line in re.split(r"\r\n|\r|\n", text)]
 
 
-def _check_issue(issue: Issue, n_lines: int, filename: str = FILENAME) -> None:
+def _check_issue(issue: Issue, lines: list[int], filename: str = FILENAME) -> None:
     assert isinstance(issue, Issue), issue
     assert issue.file == filename, issue
-    assert 1 <= issue.line <= n_lines + 1, (issue, n_lines)
-    assert issue.col >= 1, issue
+    assert 1 <= issue.line <= len(lines), (issue, len(lines))
+    assert 1 <= issue.col <= lines[issue.line - 1] + 1, (issue, lines[issue.line - 1])
     assert isinstance(issue.path, str), issue
     assert issue.message.strip(), issue
     assert issue.severity in ("error", "warning"), issue
@@ -369,13 +372,13 @@ atexit.register(shutil.rmtree, _TMP, True)
 
 def check_document(data: bytes) -> str:
     """Assert properties 1-4 for one document; returns 'valid' or 'invalid'."""
-    n_lines = _line_count(data)
+    lines = _editor_lines(data)
     t0 = time.process_time()
     spec, issues = validate_bytes(data, FILENAME)
     assert time.process_time() - t0 < SECONDS_PER_DOCUMENT, "the loader took too long"
     errors = [i for i in issues if i.severity == "error"]
     for issue in issues:
-        _check_issue(issue, n_lines)
+        _check_issue(issue, lines)
     if spec is None:
         assert errors, "an invalid document must come with at least one error"
     else:
@@ -390,7 +393,7 @@ def check_document(data: bytes) -> str:
         assert spec is None, "load_spec refused what validate_bytes accepted"
         assert exc.issues, "a SpecError must carry at least one error"
         for issue in exc.issues + exc.warnings:
-            _check_issue(issue, n_lines, str(path))
+            _check_issue(issue, lines, str(path))
         # the same errors at the same places (a message may differ: the file path knows the file size)
         assert {(i.line, i.col, i.path) for i in exc.issues} == {(i.line, i.col, i.path) for i in errors}
         return "invalid"
@@ -490,3 +493,108 @@ def test_documents_at_the_size_limit() -> None:
     spec, issues = validate_bytes(above, FILENAME)
     assert spec is None and len(issues) == 1 and (issues[0].line, issues[0].col) == (1, 1)
     assert "file too large" in issues[0].message
+
+
+# ---------------------------------------------------------------------------------------------------
+# positions after unusual line breaks (docs/reliability.md open point 8): every position is the one an
+# editor shows, line = LF/CRLF/CR line ends before the offset + 1, column = characters after the last
+# such line end + 1. The expected values are counted by hand from the documents below.
+
+
+def _only_issue(data: bytes) -> Issue:
+    spec, issues = validate_bytes(data, FILENAME)
+    assert spec is None and len(issues) == 1, issues
+    check_document(data)
+    return issues[0]
+
+
+def test_form_feeds_and_a_tab_are_one_editor_line() -> None:
+    # b"\x0c\x0c\t:" is one line for an editor (str.splitlines made it three, the tab on line 3);
+    # the real fault is the first form feed, a character YAML does not allow: line 1, column 1
+    issue = _only_issue(b"\x0c\x0c\t:")
+    assert (issue.line, issue.col) == (1, 1), issue
+    assert "U+000C" in issue.message and "not allowed" in issue.message, issue.message
+
+
+def test_next_line_characters_do_not_start_editor_lines() -> None:
+    # "[" NEL NEL: PyYAML's mark put the end of the stream on line 3; an editor shows one line of three
+    # characters, so the unclosed flow list ends at line 1, column 4
+    issue = _only_issue(b"[\xc2\x85\xc2\x85")
+    assert (issue.line, issue.col) == (1, 4), issue
+    assert "YAML syntax error" in issue.message
+
+
+def test_line_and_paragraph_separators_do_not_start_editor_lines() -> None:
+    # a tab that YAML sees as indentation after an LS: "schema: 1" is 9 characters, LS the 10th, the
+    # tab the 11th of the only editor line
+    issue = _only_issue("schema: 1\u2028\tvessel: x\n".encode())
+    assert (issue.line, issue.col) == (1, 11), issue
+    assert "tab character in the indentation" in issue.message
+    # "a: 1" PS "b: [" LS LF: the stream ends after the LF, at line 2 column 1 (PyYAML: line 4)
+    issue = _only_issue("a: 1\u2029b: [\u2028\n".encode())
+    assert (issue.line, issue.col) == (2, 1), issue
+    assert "YAML syntax error" in issue.message
+
+
+def test_crlf_and_cr_line_ends_count_once() -> None:
+    # the same documents with LF, CRLF and CR line ends give the same positions (CRLF is one line end)
+    tab = "schema: 1\nvessel:\n  name: x\n\tice_class: IA\n"
+    for eol in ("\n", "\r\n", "\r"):
+        issue = _only_issue(tab.replace("\n", eol).encode())
+        assert (issue.line, issue.col) == (4, 1), (eol, issue)
+        assert "tab character" in issue.message
+    # a schema error deep in an example: the same line and column whatever the line ends
+    seed = SEEDS[0]
+    bad = seed.replace("blades: 4", "blades: 9", 1)
+    assert bad != seed
+    row = bad[: bad.index("blades: 9")].count("\n") + 1
+    col = bad.index("blades: 9") - (bad.rfind("\n", 0, bad.index("blades: 9")) + 1) + len("blades: ") + 1
+    for eol in ("\n", "\r\n", "\r"):
+        data = bad.replace("\n", eol).encode()
+        spec, issues = validate_bytes(data, FILENAME)
+        assert spec is None
+        assert [(i.line, i.col, i.path) for i in issues if i.severity == "error"] == [
+            (row, col, "propeller.blades")
+        ], eol
+        check_document(data)
+
+
+def test_non_utf8_byte_after_cr_and_multibyte_characters() -> None:
+    # a lone CR ends a line; the column counts characters, not bytes: "b: Tüg " is 7 characters
+    # (8 bytes) before the bad byte, so it is at line 2, column 8
+    issue = _only_issue("a: 1\rb: Tüg ".encode() + b"\xff")
+    assert (issue.line, issue.col) == (2, 8), issue
+    assert "not valid UTF-8" in issue.message and "0xff" in issue.message
+
+
+# ---------------------------------------------------------------------------------------------------
+# the node budget: the message says what happened
+
+
+def test_huge_flow_list_without_aliases_is_refused_as_too_many_nodes() -> None:
+    # 700 000 items, no alias: refused at the node that passes the budget, and aliases are not named.
+    # Nodes counted: the root mapping, 'schema', 1, 'extra', the list (5), then item j is node 6 + j,
+    # so item j = MAX_NODES - 5 is the first one over; item j starts at column 9 + 2 j of line 2
+    data = b"schema: 1\nextra: [" + b"1," * 700_000 + b"1]\n"
+    assert len(data) < MAX_FILE_BYTES
+    t0 = time.perf_counter()
+    issue = _only_issue(data)
+    assert time.perf_counter() - t0 < 10.0
+    j = MAX_NODES - 5
+    assert (issue.line, issue.col, issue.path) == (2, 9 + 2 * j, f"extra.{j}"), issue
+    assert "too many nodes" in issue.message and f"more than {MAX_NODES}" in issue.message
+    assert "alias" not in issue.message, issue.message
+
+
+def test_node_budget_names_aliases_only_when_they_repeat_nodes() -> None:
+    # 60 uses of a 4-node list (240 repeated nodes) beside a 30 000-item plain list: too many nodes,
+    # of which the aliases made 240; the classic alias bomb is named as such
+    data = b"a: &a [1, 2, 3]\nb: [" + b"*a, " * 60 + b"]\nextra: [" + b"1," * 30_000 + b"1]\n"
+    issue = _only_issue(data)
+    assert issue.message.startswith("the document has too many nodes"), issue.message
+    assert "240 of them repeated by aliases" in issue.message, issue.message
+    bomb = ['a0: &a0 ["lol", "lol"]'] + [
+        f"a{k}: &a{k} [" + ", ".join([f"*a{k - 1}"] * 10) + "]" for k in range(1, 11)
+    ]
+    issue = _only_issue(("\n".join(bomb) + "\n").encode())
+    assert issue.message.startswith("the document is too large after alias expansion"), issue.message

@@ -7,7 +7,9 @@ case, two speeds, a few phases, short settling) so that the whole file takes a f
 
 References used:
 
-* refusals: the spec loader's own messages, with their positions in SPEC;
+* refusals: the spec loader's own messages, with their positions in SPEC (counted by hand with
+  :func:`line_of` and the column of the anchor), through ``validate_text``, ``validate_file``,
+  ``load_spec`` and ``shaftcheck validate --json`` / ``shaftcheck run --json`` (exit code 2);
 * near-rigid coupling (stiffness ratio 1e9): the same line with the coupling's two inertias merged into
   one body (the rigid limit), scanned on the same plan;
 * beta0 = 0 with a fixed joint: the same line with the joint replaced by one inertia (both yokes plus the
@@ -25,22 +27,26 @@ References used:
 from __future__ import annotations
 
 import copy
+import json
 import math
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.linalg import eigh
 from solver_models import chain_line
+from typer.testing import CliRunner
 
 import shaftcheck.pipeline as pipeline
-from shaftcheck.errors import SpecError
+from shaftcheck.cli import app
+from shaftcheck.errors import Issue, SpecError
 from shaftcheck.model import build_model
 from shaftcheck.model.modes import linear_matrices, modal_analysis
 from shaftcheck.pipeline import make_plan, run_scan
 from shaftcheck.scan.plan import ScanPlan
 from shaftcheck.scan.result import ScanResult
-from shaftcheck.spec import load_spec_text, validate_text
+from shaftcheck.spec import load_spec, load_spec_text, validate_file, validate_text
 
 SPEC = """\
 schema: 1
@@ -100,6 +106,39 @@ CARDAN = (
     "  - cardan:\n      name: UJ1\n      beta: 5 deg\n      yokes_J: [0.45, 0.45]\n"
     "      spider_I: [0.012, 0.012, 0.024]\n      " + DYNAMIC + "\n"
 )
+
+
+def col_of(anchor: str, text: str = SPEC) -> int:
+    """1-based column of the first character of ``anchor`` on its (unique) line of ``text``."""
+    row = text.splitlines()[line_of(anchor, text) - 1]
+    return row.index(anchor) + 1
+
+
+def refusals(text: str, tmp_path: Path) -> list[Issue]:
+    """The errors of ``text``, checked to be the same through every entry point of the loader and the
+    CLI: validate_text, validate_file, load_spec (SpecError), ``validate --json`` and ``run --json``
+    (both exit 2 before any analysis)."""
+    spec, issues = validate_text(text, "vessel.yaml")
+    errors = [i for i in issues if i.severity == "error"]
+    assert spec is None and errors, issues
+    where = [(i.line, i.col, i.path, i.message) for i in errors]
+    path = tmp_path / "vessel.yaml"
+    path.write_text(text, encoding="utf-8")
+    spec_f, issues_f = validate_file(path)
+    assert spec_f is None
+    assert [(i.line, i.col, i.path, i.message) for i in issues_f if i.severity == "error"] == where
+    with pytest.raises(SpecError) as info:
+        load_spec(path)
+    assert [(i.line, i.col, i.path, i.message) for i in info.value.issues] == where
+    runner = CliRunner()
+    r = runner.invoke(app, ["validate", "--json", str(path)])
+    assert r.exit_code == 2, r.output
+    (entry,) = json.loads(r.stdout)["files"]
+    assert [(e["line"], e["col"], e["path"], e["message"]) for e in entry["errors"]] == where
+    r = runner.invoke(app, ["run", "--json", "--out", str(tmp_path / "out"), str(path)])
+    assert r.exit_code == 2, r.output
+    assert not (tmp_path / "out" / "results.json").exists()
+    return errors
 
 
 def line_of(anchor: str, text: str = SPEC) -> int:
@@ -166,25 +205,51 @@ def energy_residual(text: str, rpm: float = 500.0, phase: float = 30.0) -> tuple
 # one inertia: refused by the spec
 
 
-def test_one_inertia_is_refused_by_the_spec_at_the_line_key() -> None:
+def test_one_inertia_is_refused_by_the_spec_at_the_line_key(tmp_path: Path) -> None:
     text = LINE_HEAD + "line:\n  - inertia: {name: propeller, J: 55 kg*m^2}\n" + LINE_TAIL
-    spec, issues = validate_text(text, "vessel.yaml")
-    assert spec is None
-    errors = [i for i in issues if i.severity == "error"]
-    # the error points at the 'line:' key; the message says how many items are needed
+    errors = refusals(text, tmp_path)
+    # the error points at the 'line:' key and says, in our words, what a line needs
     assert [(i.line, i.col, i.path) for i in errors] == [(line_of("line:"), 1, "line")], errors
-    assert "at least 2 items" in errors[0].message
-    with pytest.raises(SpecError):
-        load_spec_text(text, "vessel.yaml")
+    msg = errors[0].message
+    assert "at least two inertias" in msg and "connected by a spring" in msg and "1 item" in msg, msg
+    assert "List should" not in msg  # not pydantic's wording
 
 
-def test_line_without_any_spring_is_flagged_as_one_rigid_body() -> None:
-    # legal (two inertias, no shaft or coupling between them) but there is nothing to analyse: the spec
-    # warns at the line key (the scan of such a line is a known defect, see docs/reliability.md)
-    text = LINE_HEAD + "line:\n  - inertia: {name: motor, J: 40}\n  - inertia: {name: propeller, J: 15}\n"
-    spec = load_spec_text(text + LINE_TAIL, "vessel.yaml")
-    msgs = [(w.line, w.path, w.message) for w in spec.warnings if w.path == "line"]
-    assert msgs and msgs[0][0] == line_of("line:") and "one rigid body" in msgs[0][2], spec.warnings
+NO_SPRING_LINES = {
+    # every item a rigid link: inertias merge, a gear ties its two sides by the ratio, a Cardan joint
+    # ties its yokes kinematically; none of them is a torsional spring
+    "two inertias": "  - inertia: {name: motor, J: 40}\n  - inertia: {name: propeller, J: 15}\n",
+    "geared": (
+        "  - inertia: {name: motor, J: 40}\n  - gear: {name: gearbox, ratio: 2.0}\n"
+        "  - inertia: {name: propeller, J: 15}\n"
+    ),
+    "three inertias": (
+        "  - inertia: {name: motor, J: 40}\n  - inertia: {name: hub, J: 2}\n"
+        "  - inertia: {name: propeller, J: 15}\n"
+    ),
+    "with a joint": "  - inertia: {name: motor, J: 40}\n"
+    + CARDAN
+    + "  - inertia: {name: propeller, J: 15}\n",
+}
+
+
+@pytest.mark.parametrize("body", list(NO_SPRING_LINES.values()), ids=list(NO_SPRING_LINES))
+def test_line_without_any_spring_is_refused_by_the_spec_at_the_line_key(body: str, tmp_path: Path) -> None:
+    # before the fix this was only a warning ("one rigid body") and the scan then crashed in
+    # static_start (np.max of an empty array); now the spec refuses it at the 'line:' key (column 1)
+    text = LINE_HEAD + "line:\n" + body + LINE_TAIL
+    errors = refusals(text, tmp_path)
+    rigid = [i for i in errors if i.path == "line"]
+    assert [(i.line, i.col) for i in rigid] == [(line_of("line:", text), 1)], errors
+    msg = rigid[0].message
+    assert "no shaft, coupling or clutch" in msg and "at least one elastic element" in msg, msg
+    assert "one rigid body" in msg and "add a shaft or coupling" in msg, msg
+    # a joint in such a line is, besides, reported at the joint itself (a degenerate joint model)
+    others = [(i.line, i.path) for i in errors if i.path != "line"]
+    if "cardan" in body:
+        assert others == [(line_of("  - cardan:", text), "line.1.cardan")], errors
+    else:
+        assert others == [], errors
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -285,30 +350,109 @@ def test_cardan_at_zero_inclination_is_refused_by_the_spec() -> None:
     assert "greater than 0" in issues[0].message
 
 
-def test_dynamic_joint_scanned_at_zero_inclination_fails_typed_at_every_unit() -> None:
-    # analysis.inclinations accepts 0 deg; a dynamic joint starting at beta = 0 is at the edge of the
-    # solver's range (0, 45) deg: every unit is a typed failure naming its case, speed and beta0, the
-    # other inclination of the same scan is computed normally
-    text = edit(("inclinations: [5 deg]", "inclinations: [0 deg, 5 deg]"))
-    spec = load_spec_text(text, "vessel.yaml")
+@pytest.mark.parametrize(
+    ("inclinations", "bad"),
+    [
+        ("[0 deg]", [0]),
+        ("[0 deg, 5 deg]", [0]),
+        ("[3 deg, 0 deg, 5 deg]", [1]),
+        ("[0, 4 deg, -0 deg]", [0, 2]),
+    ],
+)
+def test_dynamic_joint_scanned_at_zero_inclination_is_refused_by_the_spec(
+    inclinations: str, bad: list[int], tmp_path: Path
+) -> None:
+    # before the fix the spec accepted it and every grid point at beta0 = 0 then failed
+    # (InclinationRangeError); now it is a validation error at the offending entry of the list
+    text = edit(("inclinations: [5 deg]", f"inclinations: {inclinations}"))
+    errors = refusals(text, tmp_path)
+    row = line_of("inclinations:", text)
+    entries = inclinations.strip("[]").split(", ")
+    starts = [text.splitlines()[row - 1].index("[") + 2]  # column of the first entry (1-based)
+    for e in entries[:-1]:
+        starts.append(starts[-1] + len(e) + 2)
+    assert [(i.line, i.col, i.path) for i in errors] == [
+        (row, starts[n], f"analysis.inclinations.{n}") for n in bad
+    ], errors
+    for i in errors:
+        assert "dynamic inclination (line.3.cardan 'UJ1')" in i.message, i.message
+        assert "cannot start at beta0 = 0 deg" in i.message and "singular" in i.message, i.message
+        assert "small positive angle" in i.message and "fixed" in i.message, i.message
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "path", "anchor", "words"),
+    [
+        # analysis.inclinations outside [0, 45) deg, whatever the joint's mode
+        ("inclinations: [5 deg]", "inclinations: [-1 deg]", "analysis.inclinations.0", "-1 deg", "[0, 45)"),
+        (
+            "inclinations: [5 deg]",
+            "inclinations: [5 deg, 45 deg]",
+            "analysis.inclinations.1",
+            "45 deg",
+            "[0, 45)",
+        ),
+        # without analysis.inclinations the joint's own beta is scanned: it is bounded to (0, 45) deg
+        ("beta: 5 deg", "beta: -2 deg", "line.3.cardan.beta", "-2 deg", "greater than 0"),
+        ("beta: 5 deg", "beta: 45 deg", "line.3.cardan.beta", "45 deg", "below 45 deg"),
+    ],
+)
+def test_every_source_of_scanned_inclinations_is_bounded(
+    old: str, new: str, path: str, anchor: str, words: str, tmp_path: Path
+) -> None:
+    pairs = [(old, new)]
+    if path.startswith("line."):
+        pairs.append(("  inclinations: [5 deg]\n", ""))
+    text = edit(*pairs)
+    errors = refusals(text, tmp_path)
+    assert [(i.line, i.col, i.path) for i in errors] == [(line_of(anchor, text), col_of(anchor, text), path)]
+    assert words in errors[0].message, errors[0].message
+
+
+def test_fixed_joint_at_zero_inclination_is_valid() -> None:
+    # a fixed joint at beta = 0 is a rigid connection (tested for equality below): no error, no warning
+    text = edit(
+        (DYNAMIC, "inclination: {mode: fixed}"), ("inclinations: [5 deg]", "inclinations: [0 deg, 5 deg]")
+    )
+    spec, issues = validate_text(text, "vessel.yaml")
+    assert spec is not None and issues == []
+    assert spec.analysis.inclinations == [0.0, pytest.approx(math.radians(5.0), rel=1e-15)]
+
+
+def test_inclination_rule_for_callers_outside_the_file() -> None:
+    # Spec.inclination_problem applies the rules of analysis.inclinations to an angle from elsewhere
+    # (e.g. a command-line --beta): [0, 45) deg, finite, and not 0 with a dynamic joint
+    dynamic = load_spec_text(SPEC, "vessel.yaml")
+    fixed = load_spec_text(edit((DYNAMIC, "inclination: {mode: fixed}")), "vessel.yaml")
+    assert dynamic.dynamic_joints() == ["line.3.cardan 'UJ1'"] and fixed.dynamic_joints() == []
+    for spec in (dynamic, fixed):
+        assert spec.inclination_problem(math.radians(5.0)) is None
+        assert spec.inclination_problem(math.radians(44.9)) is None
+        for bad, shown in ((-3.0, "-3 deg"), (45.0, "45 deg"), (math.nan, "nan deg")):
+            msg = spec.inclination_problem(math.radians(bad))
+            assert msg is not None and "[0, 45) deg" in msg and shown in msg, msg
+    msg = dynamic.inclination_problem(0.0)
+    assert msg is not None and "cannot start at beta0 = 0 deg" in msg and "'UJ1'" in msg, msg
+    assert fixed.inclination_problem(0.0) is None  # a fixed joint at 0 is a rigid connection
+
+
+def test_solver_still_refuses_a_dynamic_joint_started_at_zero_inclination() -> None:
+    # the spec no longer lets beta0 = 0 through for a dynamic joint; the solver's own guard stays: a plan
+    # edited to beta0 = 0 gives a typed InclinationRangeError at the first step, naming the point
+    spec = load_spec_text(SPEC, "vessel.yaml")
     line = build_model(spec)
-    plan = make_plan(spec, line)
-    p = small_plan(plan)
-    p.betas = list(plan.betas)
-    assert p.betas == [0.0, pytest.approx(math.radians(5.0))]
+    p = small_plan(make_plan(spec, line), speeds=(0,), phases=(0.0,))
+    p.betas = [0.0]
     result = run_scan(line, p, executor="serial")
-    assert result.ok[:, :, 0].sum() == 0 and result.ok[:, :, 1].all()
-    assert len(result.failures) == 2
-    for f, sp in zip(result.failures, p.speeds, strict=True):
-        assert f["kind"] == "InclinationRangeError" and f["beta0_deg"] == 0.0
-        assert f["case"] == 1 and f["speed_rpm"] == sp.rpm
-        assert "inclination out of range" in f["message"]
-        assert f"speed {sp.rpm:.6g} rpm" in f["message"] and "beta0 0 deg" in f["message"]
-        assert "t = " in f["message"] and "step " in f["message"]
+    assert not result.ok.any()
+    (f,) = result.failures
+    sp = p.speeds[0]
+    assert f["kind"] == "InclinationRangeError" and f["beta0_deg"] == 0.0
+    assert f["case"] == 1 and f["speed_rpm"] == sp.rpm
+    assert "inclination out of range" in f["message"] and "beta0 0 deg" in f["message"]
+    assert f"speed {sp.rpm:.6g} rpm" in f["message"] and "step 0" in f["message"]
     for name in ScanResult.ARRAY_FIELDS:
-        arr = getattr(result, name)
-        assert np.isfinite(arr).all(), name
-    assert not result.spring_max[:, :, 0].any()  # the failed slots hold zeros, not NaN
+        assert np.isfinite(getattr(result, name)).all(), name  # failed slots hold zeros, never NaN
 
 
 def test_fixed_joint_at_zero_inclination_equals_a_rigid_connection() -> None:

@@ -220,6 +220,39 @@ BAD_INPUTS = [
     ("percent-range", "to: 105 %", "to: 250 %", "analysis.speeds.to", 43, "percentage"),
     ("percent-text", "to: 105 %", "to: abc %", "analysis.speeds.to", 43, "percentage"),
     ("inclination-50", "8 deg]", "50 deg]", "analysis.inclinations.2", 44, "[0, 45)"),
+    ("inclination-negative", "[3 deg,", "[-3 deg,", "analysis.inclinations.0", 44, "got -3 deg"),
+    (
+        # the joint UJ1 is dynamic: it cannot be scanned from beta0 = 0
+        "dynamic-joint-at-zero",
+        "[3 deg, 5 deg",
+        "[3 deg, 0 deg",
+        "analysis.inclinations.1",
+        44,
+        "cannot start at beta0 = 0 deg",
+    ),
+    ("beta-negative", "beta: 5 deg", "beta: -5 deg", "line.3.cardan.beta", 28, "greater than 0"),
+    (
+        "one-item-line",
+        BASE[BASE.index("  - coupling:") : BASE.index("operation:")],
+        "",
+        "line",
+        22,
+        "at least two inertias (the prime mover side and the propeller) connected by a spring",
+    ),
+    (
+        # motor, cardan, propeller: no spring anywhere (the joint's own error is the case above)
+        "no-spring-at-all",
+        (
+            "  - shaft:\n      name: propeller shaft\n      length: 1.5 m\n      d: 150 mm\n"
+            "      material: {uts: 900 MPa, yield: 650 MPa}\n      section: propeller\n",
+            "  - coupling: "
+            "{name: coupling, k: 1.5 MN*m/rad, damping: {psi: 0.9}, T_KN: 25 kN*m, T_Kmax: 75 kN*m}\n",
+        ),
+        ("", ""),
+        "line",
+        22,
+        "needs at least one elastic element between inertias",
+    ),
     ("duplicate-name", "name: coupling secondary", "name: motor", "line.2.inertia.name", 25, "already used"),
     (
         "two-dampings",
@@ -482,8 +515,9 @@ def test_stiffness_ratio_warning() -> None:
     assert "line.1 " in issues[0].message and "line.6 " in issues[1].message
 
 
-def test_rigid_line_without_joint_is_only_a_warning() -> None:
-    # motor - propeller with a gear between and nothing elastic: one rigid body (possible, but no vibration)
+def test_geared_line_without_any_spring_is_an_error() -> None:
+    # motor - gear - propeller and nothing elastic: the whole line is one rigid body with nothing to
+    # analyse (this was only a warning before, and the scan then crashed): an error at the 'line:' key
     text = mutate(
         (
             BASE[BASE.index("  - coupling:") : BASE.index("  - inertia: {name: propeller")],
@@ -492,14 +526,42 @@ def test_rigid_line_without_joint_is_only_a_warning() -> None:
         ),
         ("  - gear: {name: gearbox, ratio: 1.0}\n", "", ""),
     )
+    errors = errors_of(text)
+    assert [(e.path, e.line, e.col) for e in errors] == [("line", 21, 1)]
+    assert "no shaft, coupling or clutch" in errors[0].message
+    assert "gears and Cardan joints included" in errors[0].message
+    with pytest.raises(SpecError) as info:
+        load_spec_text(text, "w.yaml")
+    assert [(e.path, e.line, e.col) for e in info.value.issues] == [("line", 21, 1)]
+
+
+def test_rigid_drive_with_springs_beyond_the_prime_mover_is_a_warning() -> None:
+    # flywheel - coupling - motor (prime_mover.node) - gear - propeller: the line has a spring, but not
+    # between the prime mover and the propeller, which turn as one body: legal, warned at the line key
+    text = mutate(
+        (
+            "  kind: electric_motor\n",
+            "  - inertia: {name: motor, J: 40 kg*m^2}\n",
+            BASE[
+                BASE.index("  - inertia: {name: coupling secondary") : BASE.index(
+                    "  - inertia: {name: propeller"
+                )
+            ],
+            "  distance_to_joint: 1.75 m\n",
+            "  inclinations: [3 deg, 5 deg, 8 deg]\n",
+        ),
+        (
+            "  kind: electric_motor\n  node: motor\n",
+            "  - inertia: {name: flywheel, J: 5 kg*m^2}\n",
+            "  - inertia: {name: motor, J: 40 kg*m^2}\n  - gear: {name: gearbox, ratio: 1.0}\n",
+            "",
+            "",
+        ),
+    )
     spec, issues = validate_text(text, "w.yaml")
     assert spec is not None
-    # (the coupling was the only damper, so the no-damping warning comes too; it points at the document)
-    assert [(i.path, i.line, i.severity) for i in issues] == [
-        ("damping", 1, "warning"),
-        ("line", 21, "warning"),
-    ]
-    assert "rigid body" in issues[1].message
+    assert [(i.path, i.line, i.col, i.severity) for i in issues] == [("line", 22, 1, "warning")]
+    assert "turn as one rigid body" in issues[0].message and "(line.1)" in issues[0].message
 
 
 def test_cardan_without_spring_on_one_side_warns() -> None:

@@ -209,19 +209,29 @@ def joints_without_springs(spec: Spec) -> list[tuple[Loc, str]]:
 
 
 def rigid_line(spec: Spec) -> list[tuple[Loc, str]]:
-    """No spring between the prime-mover node and the propeller (and no joint there: that is an error)."""
+    """No spring between the prime-mover node and the propeller, although the line has springs.
+
+    A line with no spring at all is an error (the schema refuses it: one rigid body, nothing to
+    analyse), and so is a Cardan joint between the two nodes here. What is left to warn about is a line
+    whose springs all lie on the far side of a ``prime_mover.node`` that is not the first inertia: the
+    prime mover and the propeller then turn as one rigid body and no spring carries the torque between
+    them.
+    """
     kinds = [item.kind for item in spec.line]
     pm, prop = spec.prime_mover_index(), spec.propeller_index()
     if pm is None or prop is None or pm > prop:
         return []
     if any(k in SPRING_KINDS for k in kinds[pm:prop]):
         return []
+    springs = [f"line.{i}" for i, k in enumerate(kinds) if k in SPRING_KINDS]
+    if not springs:
+        return []  # an error of the schema, not a warning
     return [
         (
             ("line",),
-            "there is no shaft, coupling or clutch between the prime mover and the propeller: the line "
-            "is one rigid "
-            "body and has no torsional vibration to analyse",
+            "there is no shaft, coupling or clutch between the prime mover and the propeller: they turn "
+            f"as one rigid body, and the line's springs ({', '.join(springs)}) lie on the far side of the "
+            "prime mover, so no spring carries the torque between the prime mover and the propeller",
         )
     ]
 

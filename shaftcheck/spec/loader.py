@@ -28,7 +28,7 @@ from pydantic import ValidationError
 from shaftcheck.errors import Issue, SpecError
 from shaftcheck.spec import checks, fields
 from shaftcheck.spec.schema import SCHEMA_VERSION, FieldError, Spec
-from shaftcheck.spec.yamlpos import MapNode, Mark, Node, ScalarNode, SeqNode, read_yaml
+from shaftcheck.spec.yamlpos import MapNode, Mark, Node, ScalarNode, SeqNode, editor_position, read_yaml
 
 MAX_FILE_BYTES = 2 * 1024 * 1024  # a spec is a few kB; anything above 2 MiB is not a spec
 INTERNAL = "internal error while validating"  # prefix of the message of an unexpected failure
@@ -108,13 +108,15 @@ def validate_bytes(data: bytes, filename: str = "<bytes>") -> tuple[Spec | None,
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
-        line = data.count(b"\n", 0, exc.start) + 1
-        col = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
+        # the bytes before the bad one are valid UTF-8: its position is that of the end of their text,
+        # in characters and editor lines (LF, CRLF, CR), like every other position
+        prefix = data[: exc.start].decode("utf-8-sig")
+        mark = editor_position(prefix, len(prefix))
         return None, [
             Issue(
                 filename,
-                line,
-                col,
+                mark.line,
+                mark.col,
                 "",
                 f"the file is not valid UTF-8 (byte 0x{data[exc.start]:02x}): save it as UTF-8",
             )

@@ -767,7 +767,7 @@ class Analysis(StrictModel):
             raise ValueError("inclinations must list at least one angle")
         _raise_if(
             [
-                ((i,), "every inclination must be in [0, 45) deg")
+                ((i,), f"every inclination must be in [0, 45) deg, got {math.degrees(b):.6g} deg")
                 for i, b in enumerate(v)
                 if not 0 <= b < MAX_INCLINATION
             ]
@@ -793,6 +793,17 @@ class Spec(StrictModel):
     _source_file: str | None = PrivateAttr(default=None)
     _warnings: list[Any] = PrivateAttr(default_factory=list)
 
+    @field_validator("line", mode="before")
+    @classmethod
+    def _line_length(cls, v: Any) -> Any:
+        # before pydantic's own min_length (whose wording is "List should have at least 2 items")
+        if isinstance(v, list | tuple) and len(v) < 2:
+            raise ValueError(
+                "a shaft line needs at least two inertias (the prime mover side and the propeller) "
+                f"connected by a spring (a shaft, coupling or clutch); this line has {_items(len(v))}"
+            )
+        return v
+
     @field_validator("schema_", mode="before")
     @classmethod
     def _schema_version(cls, v: Any) -> Any:
@@ -807,6 +818,7 @@ class Spec(StrictModel):
         problems: list[tuple[Loc, str]] = []
         problems += self._name_problems()
         problems += self._topology_problems()
+        problems += self._inclination_problems()
         problems += self._speed_problems()
         _raise_if(problems)
         return self
@@ -863,9 +875,13 @@ class Spec(StrictModel):
             problems.append(
                 (
                     ("line",),
-                    f"the line needs at least two inertia items (prime mover and propeller), got {n_inertia}",
+                    "a shaft line needs at least two inertias (the prime mover side and the propeller) "
+                    f"connected by a spring (a shaft, coupling or clutch); this line has {n_inertia} "
+                    f"inertia item{'' if n_inertia == 1 else 's'}",
                 )
             )
+        elif not any(k in SPRING_KINDS for k in kinds):
+            problems.append((("line",), rigid_line_message()))
         if kinds[0] != "inertia":
             problems.append(
                 (("line", 0, kinds[0]), "the line must start with an inertia (the prime mover side)")
@@ -880,7 +896,8 @@ class Spec(StrictModel):
             problems.append((("prime_mover", "node"), "the prime-mover node must come before the propeller"))
         elif pm is not None and prop is not None and "cardan" in kinds[pm:prop]:
             # a joint in a rigid drive train carries no spring torque and has no torsional dynamics of
-            # its own: the model would be degenerate (a rigid line without joint is only warned about)
+            # its own: the model would be degenerate (reported also when the line has springs on the far
+            # side of the prime mover; a line with no spring at all has its own error above)
             if not any(k in SPRING_KINDS for k in kinds[pm:prop]):
                 j = pm + kinds[pm:prop].index("cardan")
                 problems.append(
@@ -921,6 +938,57 @@ class Spec(StrictModel):
                 )
             )
         return problems
+
+    def _inclination_problems(self) -> list[tuple[Loc, str]]:
+        """Scanned inclinations that a joint of the line cannot start from.
+
+        The scan applies every beta0 of ``analysis.inclinations`` to every joint of the line; without
+        the list it scans the joints' own ``beta``, which the field bounds already keep in (0, 45) deg.
+        A joint whose inclination is a coordinate (``mode: dynamic``) cannot start at beta0 = 0: beta
+        is the angle between the two shaft axes, beta > 0, turning about the normal to the plane of
+        the two shafts (docs/theory.md §1.2); at beta = 0 that plane and its normal are undefined, so
+        the inclination equation J_beta beta'' + c_beta beta' + k_beta (beta - beta0) = Q_beta
+        (docs/theory.md §6, DESIGN §4) is singular there. The solver keeps a dynamic beta in the open
+        interval (0, 45) deg (``InclinationRangeError`` otherwise): every grid point started at 0
+        would fail. A *fixed* joint at beta = 0 is a rigid connection (docs/theory.md §4.2,
+        verification V7) and stays legal.
+        """
+        betas = self.analysis.inclinations
+        if betas is None:
+            return []
+        return [
+            (("analysis", "inclinations", i), message)
+            for i, b in enumerate(betas)
+            if (message := self.inclination_problem(b)) is not None
+        ]
+
+    def dynamic_joints(self) -> list[str]:
+        """The Cardan joints whose inclination is a coordinate, as ``"line.N.cardan 'name'"``."""
+        return [
+            f"line.{i}.cardan {item.cardan.name!r}"
+            for i, item in enumerate(self.line)
+            if item.cardan is not None and item.cardan.inclination.mode == "dynamic"
+        ]
+
+    def inclination_problem(self, beta: float) -> str | None:
+        """Why this line cannot be analysed from the initial inclination ``beta`` [rad], or None.
+
+        ``beta`` is applied to every joint (as one entry of ``analysis.inclinations`` is). It must be
+        a finite angle in [0, 45) deg (the joint model's range, DESIGN §3), and not 0 when a joint's
+        inclination is dynamic (see :meth:`_inclination_problems`). For callers that take an
+        inclination from elsewhere than the file (a command-line option) and want the file's rules.
+        """
+        if not (math.isfinite(beta) and 0.0 <= beta < MAX_INCLINATION):
+            return f"an inclination must be in [0, 45) deg, got {math.degrees(beta):.6g} deg"
+        dynamic = self.dynamic_joints()
+        if beta == 0.0 and dynamic:
+            return (
+                f"the line has a Cardan joint with a dynamic inclination ({', '.join(dynamic)}), which "
+                "cannot start at beta0 = 0 deg: its inclination equation is singular there (at beta = 0 "
+                "the plane of the two shafts is undefined; the solver keeps beta in (0, 45) deg); scan a "
+                "small positive angle instead, or make the joint's inclination fixed"
+            )
+        return None
 
     def _speed_problems(self) -> list[tuple[Loc, str]]:
         problems: list[tuple[Loc, str]] = []
@@ -1045,6 +1113,19 @@ class Spec(StrictModel):
 
 def _rpm(omega: float) -> str:
     return f"{omega * 60.0 / (2.0 * math.pi):.6g} rpm"
+
+
+def _items(n: int) -> str:
+    return f"{n} item" if n == 1 else f"{n} items"
+
+
+def rigid_line_message() -> str:
+    """Why a line without any shaft, coupling or clutch is refused (one rigid body, nothing elastic)."""
+    return (
+        "the line has no shaft, coupling or clutch: a torsional analysis needs at least one elastic "
+        "element between inertias, and without one the whole line (gears and Cardan joints included) "
+        "turns as one rigid body; add a shaft or coupling"
+    )
 
 
 def _choices(names: list[str]) -> str:

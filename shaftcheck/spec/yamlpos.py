@@ -14,11 +14,14 @@ composed here rather than by PyYAML's composer, for four reasons:
   with SafeLoader's resolver and constructors; any other tag is an error.
 
 Everything that goes wrong is reported as a :class:`YamlProblem` (1-based line and column); this
-module raises nothing else for any text.
+module raises nothing else for any text. Every position is the one an editor shows: it is computed
+from the character offset (PyYAML's ``Mark.index``) counting only LF, CRLF and CR as line ends
+(:class:`LineTable`), not from PyYAML's line and column, which also count NEL, LS and PS.
 """
 
 from __future__ import annotations
 
+import bisect
 import re
 from dataclasses import dataclass, field
 from typing import Any
@@ -112,30 +115,64 @@ class _AbortError(Exception):
     """Stop composing: a problem that makes the rest of the tree meaningless."""
 
 
-def _mark(m: Any) -> Mark:
-    if m is None:
-        return Mark(1, 1)
-    return Mark(int(m.line) + 1, int(m.column) + 1)
+# Line ends as an editor counts them (LF, CRLF, lone CR), and as YAML 1.1 counts them (also NEL, LS, PS).
+_EDITOR_BREAK = re.compile(r"\r\n|\r|\n")
+_YAML_BREAK = re.compile(r"\r\n|[\r\n\x85\u2028\u2029]")
 
 
-def _position(text: str, index: int) -> Mark:
-    """1-based line and column of character ``index`` of ``text``."""
-    index = max(0, min(index, len(text)))
-    line = text.count("\n", 0, index) + 1
-    start = text.rfind("\n", 0, index) + 1
-    return Mark(line, index - start + 1)
+class LineTable:
+    """Editor positions (1-based line and column) of character offsets into one text.
+
+    An editor starts a new line after LF, CRLF or a lone CR, and nowhere else. PyYAML's marks also
+    start lines at NEL (U+0085), LS (U+2028) and PS (U+2029), and ``str.splitlines`` at form feed,
+    vertical tab and FS/GS/RS too, so neither is used for positions: every position of this package is
+    computed from a character offset (PyYAML's ``Mark.index``) with this table.
+
+    line = (number of LF/CRLF/CR line ends that end at or before the offset) + 1;
+    col = (number of characters between the last such line end and the offset) + 1.
+    """
+
+    def __init__(self, text: str):
+        self.length = len(text)
+        self.starts = [0] + [m.end() for m in _EDITOR_BREAK.finditer(text)]
+
+    def position(self, index: int) -> Mark:
+        """The editor position of character ``index`` (clamped to ``0 .. len(text)``)."""
+        index = max(0, min(int(index), self.length))
+        n = bisect.bisect_right(self.starts, index) - 1
+        return Mark(n + 1, index - self.starts[n] + 1)
+
+    def mark(self, m: Any) -> Mark:
+        """The editor position of a PyYAML mark (from its character offset); line 1, column 1 for None."""
+        if m is None:
+            return Mark(1, 1)
+        return self.position(m.index)
 
 
-def check_tabs(text: str) -> list[YamlProblem]:
-    """Tabs in indentation are refused (YAML forbids them and they make the nesting ambiguous)."""
+def editor_position(text: str, index: int) -> Mark:
+    """1-based line and column of character ``index`` of ``text`` as an editor shows it (see
+    :class:`LineTable`)."""
+    return LineTable(text).position(index)
+
+
+def check_tabs(text: str, lines: LineTable | None = None) -> list[YamlProblem]:
+    """Tabs in indentation are refused (YAML forbids them and they make the nesting ambiguous).
+
+    Indentation is what YAML sees as such, the blanks at the start of a YAML line (YAML 1.1 line
+    breaks: LF, CR, CRLF, NEL, LS, PS); the tab is reported at its editor position (:class:`LineTable`).
+    """
+    lines = lines if lines is not None else LineTable(text)
     problems = []
-    for n, line in enumerate(text.splitlines(), start=1):
+    breaks = list(_YAML_BREAK.finditer(text))
+    starts = [0] + [m.end() for m in breaks]
+    ends = [m.start() for m in breaks] + [len(text)]
+    for start, end in zip(starts, ends, strict=True):
+        line = text[start:end]
         indent = re.match(r"[ \t]*", line).group(0)  # type: ignore[union-attr]
         if "\t" in indent and line.strip() and not line.lstrip(" \t").startswith("#"):
+            mark = lines.position(start + indent.index("\t"))
             problems.append(
-                YamlProblem(
-                    n, indent.index("\t") + 1, (), "tab character in the indentation: indent with spaces"
-                )
+                YamlProblem(mark.line, mark.col, (), "tab character in the indentation: indent with spaces")
             )
     return problems
 
@@ -143,13 +180,15 @@ def check_tabs(text: str) -> list[YamlProblem]:
 class _Composer:
     """Iterative composer over PyYAML events, building positioned nodes and plain data together."""
 
-    def __init__(self, text: str):
+    def __init__(self, text: str, lines: LineTable | None = None):
         self.text = text
+        self.lines = lines if lines is not None else LineTable(text)
         self.problems: list[YamlProblem] = []
         self.bad_paths: set[tuple[str | int, ...]] = set()
         self.anchors: dict[str, tuple[Node, Any, bool]] = {}  # name -> (node, data, complete)
         self.aliases = 0
         self.expanded = 0
+        self.alias_nodes = 0  # of ``expanded``: the nodes that alias uses repeated
         self.resolver = Resolver()
         self.constructor = SafeConstructor()
 
@@ -164,15 +203,29 @@ class _Composer:
         self.problem(mark, path, message)
         raise _AbortError
 
-    def count(self, n: int, mark: Mark, path: tuple[str | int, ...]) -> None:
+    def count(self, n: int, mark: Mark, path: tuple[str | int, ...], alias: bool = False) -> None:
+        """Add ``n`` nodes to the document's node budget (``alias``: an alias use repeating them)."""
         self.expanded += n
+        if alias:
+            self.alias_nodes += n
         if self.expanded > MAX_NODES:
-            self.abort(
-                mark, path, f"the document is too large after alias expansion (more than {MAX_NODES} nodes)"
-            )
+            # say what happened: aliases are named only when they repeated nodes, and the headline is
+            # the alias expansion only when it made most of them (an "alias bomb")
+            repeated = f", {self.alias_nodes} of them repeated by aliases" if self.alias_nodes else ""
+            if 2 * self.alias_nodes > self.expanded:
+                message = (
+                    f"the document is too large after alias expansion (more than {MAX_NODES} nodes"
+                    f"{repeated}; a spec has a few hundred)"
+                )
+            else:
+                message = (
+                    f"the document has too many nodes (more than {MAX_NODES} keys, values, lists and "
+                    f"mappings{repeated}; a spec has a few hundred)"
+                )
+            self.abort(mark, path, message)
 
     def scalar(self, event: ScalarEvent, path: tuple[str | int, ...]) -> tuple[ScalarNode, Any]:
-        mark = _mark(event.start_mark)
+        mark = self.lines.mark(event.start_mark)
         tag = event.tag
         if tag is None or tag == "!":
             tag = self.resolver.resolve(yaml.ScalarNode, event.value, event.implicit)
@@ -249,14 +302,14 @@ class _Composer:
                 documents += 1
                 if documents > 1:
                     self.abort(
-                        _mark(event.start_mark),
+                        self.lines.mark(event.start_mark),
                         (),
                         "more than one YAML document ('---'): give one spec per file",
                     )
                 continue
             if isinstance(event, yaml.DocumentEndEvent):
                 continue
-            mark = _mark(event.start_mark)
+            mark = self.lines.mark(event.start_mark)
             if isinstance(event, ScalarEvent) and expecting_key():
                 frame = stack[-1]
                 key = event.value
@@ -296,7 +349,7 @@ class _Composer:
                 node, data, complete = self.anchors[event.anchor]
                 if not complete:
                     self.abort(mark, path, f"alias *{event.anchor} refers to the collection that contains it")
-                self.count(node.size, mark, path)
+                self.count(node.size, mark, path, alias=True)
                 attach(node, data)
             elif isinstance(event, MappingStartEvent | SequenceStartEvent):
                 is_map = isinstance(event, MappingStartEvent)
@@ -355,24 +408,25 @@ def read_yaml(text: str) -> ReadResult:
     Never raises for bad text: problems are returned in :attr:`ReadResult.problems`; the result is
     fatal (``root is None``) when nothing could be validated.
     """
-    tabs = check_tabs(text)
+    lines = LineTable(text)
+    tabs = check_tabs(text, lines)
     if tabs:
         return ReadResult(None, None, tabs)
-    composer = _Composer(text)
+    composer = _Composer(text, lines)
     try:
         root, data = composer.compose(yaml.parse(text, Loader=yaml.SafeLoader))
     except _AbortError:
         return ReadResult(None, None, composer.problems)
     except yaml.MarkedYAMLError as exc:
-        mark = _mark(exc.problem_mark)
+        mark = lines.mark(exc.problem_mark if exc.problem_mark is not None else exc.context_mark)
         what = exc.problem or "invalid YAML"
         context = f" ({exc.context})" if exc.context else ""
         composer.problems.append(YamlProblem(mark.line, mark.col, (), f"YAML syntax error: {what}{context}"))
         return ReadResult(None, None, composer.problems)
     except yaml.reader.ReaderError as exc:
-        mark = _position(text, exc.position)
+        mark = lines.position(exc.position)
         composer.problems.append(
-            YamlProblem(mark.line, mark.col, (), f"character {exc.character!r} is not allowed in a YAML file")
+            YamlProblem(mark.line, mark.col, (), f"{_character(exc.character)} is not allowed in a YAML file")
         )
         return ReadResult(None, None, composer.problems)
     except yaml.YAMLError as exc:
@@ -398,6 +452,15 @@ def read_yaml(text: str) -> ReadResult:
         )
         return ReadResult(None, None, composer.problems)
     return ReadResult(data, root, composer.problems, composer.bad_paths)
+
+
+def _character(character: Any) -> str:
+    """A character named for a message: ``character '\\x0c' (U+000C)`` (PyYAML gives its code point)."""
+    if isinstance(character, int) and not isinstance(character, bool) and 0 <= character <= 0x10FFFF:
+        return f"character {chr(character)!r} (U+{character:04X})"
+    if isinstance(character, str) and len(character) == 1:
+        return f"character {character!r} (U+{ord(character):04X})"
+    return f"character {character!r}"
 
 
 def _short(node: Node) -> str:
