@@ -527,36 +527,377 @@ def _invoke(args: list[str]):
     return CliRunner().invoke(app, args, catch_exceptions=True)
 
 
+def _never(*_args: Any, **_kwargs: Any) -> Any:
+    raise AssertionError("the run went on to plan or scan although --out is unusable")
+
+
 @pytest.mark.parametrize("no_cache", [False, True])
-def test_cli_output_directory_that_cannot_be_created(cli_spec, tmp_path, no_cache) -> None:
+def test_cli_output_directory_that_cannot_be_created(cli_spec, tmp_path, monkeypatch, no_cache) -> None:
     # --out below a regular file: mkdir fails with ENOTDIR (a real refusal, also for root, which file
-    # permissions do not stop)
+    # permissions do not stop). Found before any work, with or without the cache: bad input, exit 2.
+    import shaftcheck.pipeline as pipeline
+
+    monkeypatch.setattr(pipeline, "make_plan", _never)
+    monkeypatch.setattr(pipeline, "run_scan", _never)
     blocker = tmp_path / "a-file"
     blocker.write_text("x")
     out = blocker / "out"
     args = ["run", str(cli_spec), "--out", str(out), "--executor", "serial", "--format", "json", "--quiet"]
     res = _invoke([*args, "--no-cache"] if no_cache else args)
     assert res.exception is None or isinstance(res.exception, SystemExit), res.exception
-    assert res.exit_code in (Exit.BAD_INPUT, Exit.ANALYSIS_FAILED), res.output
+    assert res.exit_code == Exit.BAD_INPUT, res.output
     text = " ".join(res.output.split())  # the console wraps long lines
-    assert "Not a directory" in text and str(blocker) in text.replace(" ", ""), text
+    assert "cannot write to the output directory" in text and "Not a directory" in text, text
+    assert str(out) in text.replace(" ", ""), text
     assert "Traceback" not in text
     assert blocker.read_text() == "x"
 
 
-def test_cli_disk_full_when_writing_results_keeps_the_previous_results(
-    cli_spec, tmp_path, monkeypatch
+@pytest.mark.parametrize("no_cache", [False, True])
+def test_cli_output_directory_that_refuses_files_is_found_before_any_work(
+    cli_spec, tmp_path, monkeypatch, no_cache
 ) -> None:
+    # the directory can be created but no file in it (a read-only mount: EROFS at the probe file, as
+    # the kernel reports it; injected because root is not stopped by permissions)
+    import tempfile
+
+    import shaftcheck.pipeline as pipeline
+
+    real_mkstemp = tempfile.mkstemp
+
+    def read_only(*args: Any, **kwargs: Any):
+        if str(kwargs.get("dir", "")).startswith(str(tmp_path / "out")):
+            raise OSError(errno.EROFS, os.strerror(errno.EROFS), str(kwargs["dir"]))
+        return real_mkstemp(*args, **kwargs)
+
+    monkeypatch.setattr(tempfile, "mkstemp", read_only)
+    monkeypatch.setattr(pipeline, "make_plan", _never)
+    monkeypatch.setattr(pipeline, "run_scan", _never)
+    out = tmp_path / "out" / "new"
+    args = ["run", str(cli_spec), "--out", str(out), "--executor", "serial", "--format", "json", "--json"]
+    res = _invoke([*args, "--no-cache"] if no_cache else args)
+    assert res.exit_code == Exit.BAD_INPUT, res.output
+    doc = json.loads(res.stdout)
+    assert doc == {
+        "ok": False,
+        "exit_code": 2,
+        "error": f"cannot write to the output directory {str(out)!r}: Read-only file system",
+    }
+    assert out.is_dir() and list(out.iterdir()) == []  # created, nothing left in it
+
+
+def small_render(doc: dict[str, Any], out_dir: Path, formats: list[str]) -> dict[str, Path]:
+    """Stands in for shaftcheck.report.render (a real dossier takes ~5 s): writes report.html through
+    shaftcheck.atomic, into the directory it is given, as the real renderer does."""
+    path = Path(out_dir) / "report.html"
+    atomic.write_text(path, "<html><body><pre>" + json.dumps(doc["verdict"]) + "</pre></body></html>")
+    return {"html": path}
+
+
+CLI_ARGS = ["--executor", "serial", "--format", "json,junit,html"]
+
+
+@pytest.fixture(scope="module")
+def previous_out(cli_spec, tmp_path_factory) -> Path:
+    """An output directory after a complete, compliant run of cli_spec: results.json, junit.xml,
+    report.html and the result cache of all its grid points (and nothing else: the probe file of the
+    directory check and the staging directory of the outputs are gone)."""
+    import shaftcheck.report as report
+
+    out = tmp_path_factory.mktemp("previous") / "out"
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(report, "render", small_render, raising=False)
+        res = _invoke(["run", str(cli_spec), "--out", str(out), *CLI_ARGS, "--quiet"])
+    assert res.exit_code == Exit.OK, res.output
+    assert sorted(p.name for p in out.iterdir()) == [".cache", "junit.xml", "report.html", "results.json"]
+    return out
+
+
+def files_of(out: Path) -> dict[str, bytes | None]:
+    """Every entry directly in ``out`` (None for a directory) with its bytes: a staging directory or a
+    '.part' file left behind, a new file or a changed byte all show."""
+    return {p.name: None if p.is_dir() else p.read_bytes() for p in sorted(out.iterdir())}
+
+
+def copy_of(previous: Path, tmp_path: Path) -> Path:
+    import shutil
+
     out = tmp_path / "out"
-    args = ["run", str(cli_spec), "--out", str(out), "--executor", "serial", "--format", "json,junit"]
-    first = _invoke([*args, "--quiet"])
-    assert first.exit_code == Exit.OK, first.output
-    before = (out / "results.json").read_bytes()
-    FakeDisk(capacity=4096, match="results.json").install(monkeypatch)
-    second = _invoke([*args, "--quiet", "--json"])
-    assert second.exit_code == Exit.BAD_INPUT, second.output
+    shutil.copytree(previous, out)
+    return out
+
+
+def test_cli_disk_full_when_writing_results_keeps_the_previous_results(
+    cli_spec, previous_out, tmp_path, monkeypatch
+) -> None:
+    # a full disk after a successful scan is not bad input: exit 3, the file named, the way out said
+    import shaftcheck.report as report
+
+    monkeypatch.setattr(report, "render", small_render, raising=False)
+    out = copy_of(previous_out, tmp_path)
+    before = files_of(out)
+    n = cache_entries(out / ".cache")
+    args = ["run", str(cli_spec), "--out", str(out), *CLI_ARGS, "--quiet"]
+    with monkeypatch.context() as mp:
+        FakeDisk(capacity=4096, match="results.json").install(mp)
+        second = _invoke([*args, "--json"])
+    assert second.exit_code == Exit.ANALYSIS_FAILED, second.output
     doc = json.loads(second.stdout)
-    assert doc["ok"] is False and "No space left on device" in doc["error"]
-    assert (out / "results.json").read_bytes() == before  # the older complete file, intact
-    assert not list(out.rglob("*.part"))
-    assert cache_entries(out / ".cache") > 0
+    assert doc["ok"] is False and doc["exit_code"] == 3
+    assert doc["error"].startswith(f"cannot write {str(out / 'results.json')!r}: No space left on device")
+    assert f"the previous results in {str(out)!r} are unchanged" in doc["error"]
+    assert f"the scan results are in the result cache {str(out / '.cache')!r}" in doc["error"]
+    assert "recomputes no finished grid point" in doc["error"]
+    assert files_of(out) == before  # results.json, junit.xml, report.html intact; nothing left over
+    assert cache_entries(out / ".cache") == n
+    # space freed: the same command finishes and takes every grid point from the cache, as promised
+    third = _invoke([*args, "--json"])
+    assert third.exit_code == Exit.OK, third.output
+    assert json.loads(third.stdout)["run"]["computed"] == 0
+
+
+@pytest.mark.parametrize(
+    ("full", "no_cache"),
+    [("junit.xml", False), ("report.html", False), ("results.json", True)],
+    ids=["junit", "report", "results-no-cache"],
+)
+def test_cli_disk_full_at_any_output_file_leaves_the_whole_previous_set(
+    cli_spec, previous_out, tmp_path, monkeypatch, full, no_cache
+) -> None:
+    # the outputs are one set: a full disk at the junit file or the dossier leaves results.json (written
+    # before them) unchanged too, so results.json and the dossier never disagree
+    import shaftcheck.report as report
+
+    monkeypatch.setattr(report, "render", small_render, raising=False)
+    out = copy_of(previous_out, tmp_path)
+    before = files_of(out)
+    FakeDisk(capacity=100, match=full).install(monkeypatch)
+    args = ["run", str(cli_spec), "--out", str(out), *CLI_ARGS, "--quiet", "--json"]
+    res = _invoke([*args, "--no-cache"] if no_cache else args)
+    assert res.exit_code == Exit.ANALYSIS_FAILED, res.output
+    error = json.loads(res.stdout)["error"]
+    assert error.startswith(f"cannot write {str(out / full)!r}: No space left on device"), error
+    if no_cache:
+        assert "no result cache is in use (--no-cache): a rerun computes the scan again" in error
+    else:
+        assert "the scan results are in the result cache" in error
+    assert files_of(out) == before
+
+
+def _interrupt(*_args: Any, **_kwargs: Any) -> Any:
+    raise KeyboardInterrupt
+
+
+def _numba_interrupt(*_args: Any, **_kwargs: Any) -> Any:
+    # what a compiled call raises when Ctrl-C arrives during it (see FaultyInputs)
+    try:
+        raise KeyboardInterrupt
+    except KeyboardInterrupt as exc:
+        raise SystemError("CPUDispatcher(...) returned a result with an exception set") from exc
+
+
+def _after(real: Any) -> Any:
+    """``real``, then Ctrl-C: the file has been written (into the staging directory) when it comes."""
+
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        real(*args, **kwargs)
+        raise KeyboardInterrupt
+
+    return wrapper
+
+
+def _inject(stage: str, mp: pytest.MonkeyPatch) -> None:
+    import shaftcheck.pipeline as pipeline
+    import shaftcheck.report as report
+    import shaftcheck.verdict as verdict
+
+    if stage == "setup":
+        mp.setattr(pipeline, "make_plan", _interrupt)
+    elif stage.startswith("scan"):
+        mp.setattr(pipeline, "run_scan", _interrupt)
+    elif stage == "post-numba":
+        mp.setattr(pipeline, "post_analyses", _numba_interrupt)
+    elif stage == "post":
+        mp.setattr(pipeline, "post_analyses", _interrupt)
+    elif stage == "results":
+        mp.setattr(verdict, "save_results", _after(verdict.save_results))
+    elif stage == "junit":
+        mp.setattr(verdict, "write_junit", _after(verdict.write_junit))
+    elif stage == "dossier":
+        mp.setattr(report, "render", _after(small_render), raising=False)
+    else:
+        raise AssertionError(stage)
+
+
+@pytest.mark.parametrize(
+    ("stage", "message", "as_json"),
+    [
+        pytest.param(stage, message, as_json, id=f"{stage}-{'json' if as_json else 'text'}")
+        for stage, message, as_json in [
+            ("setup", "interrupted before the scan started: no grid point was computed", False),
+            ("scan-no-cache", "interrupted: nothing was kept (--no-cache", True),
+            (
+                "post-numba",
+                "interrupted: finished grid points are cached; run again to resume (the scan had",
+                False,
+            ),
+            ("post", "interrupted: finished grid points are cached; run again to resume (the scan had", True),
+            ("results", "interrupted: finished grid points are cached; run again to resume", False),
+            ("junit", "interrupted: finished grid points are cached; run again to resume", True),
+            ("dossier", "interrupted: finished grid points are cached; run again to resume", False),
+        ]
+    ],
+)
+def test_cli_ctrl_c_at_any_stage_exits_3_and_leaves_the_previous_results(
+    cli_spec, previous_out, tmp_path, monkeypatch, stage, message, as_json
+) -> None:
+    # Ctrl-C before, during and after the scan (the post-analyses, in plain and in numba's SystemError
+    # form, which the old code recorded as "post-analyses failed" and then exited 0), and while each
+    # output file is written: exit 3, one message, no traceback, the previous outputs intact byte for
+    # byte, nothing left over, the cache unchanged and consistent
+    import shaftcheck.report as report
+
+    monkeypatch.setattr(report, "render", small_render, raising=False)
+    out = copy_of(previous_out, tmp_path)
+    before = files_of(out)
+    n = cache_entries(out / ".cache")
+    _inject(stage, monkeypatch)
+    args = ["run", str(cli_spec), "--out", str(out), *CLI_ARGS, "--quiet"]
+    args += ["--no-cache"] if stage.endswith("no-cache") else []
+    res = _invoke([*args, "--json"] if as_json else args)
+    assert res.exception is None or isinstance(res.exception, SystemExit), res.exception
+    assert res.exit_code == Exit.ANALYSIS_FAILED, res.output
+    if as_json:
+        doc = json.loads(res.stdout)
+        assert doc["ok"] is False and doc["exit_code"] == 3 and doc["interrupted"] is True
+        text = doc["error"]
+    else:
+        text = " ".join(res.output.split())
+        assert text.count("error:") == 1 and "Traceback" not in text, text
+    assert message in text and f"no results were written ({str(out)!r} is as it was)" in text, text
+    assert files_of(out) == before
+    assert cache_entries(out / ".cache") == n
+
+
+def test_cli_ctrl_c_while_the_outputs_are_renamed_into_place_completes_the_set(
+    cli_spec, previous_out, tmp_path, monkeypatch
+) -> None:
+    # a real SIGINT to this process during the first rename into --out: it is held back until the whole
+    # set is in place, then the run stops with exit 3 and says that the files are this run's
+    import shaftcheck.report as report
+
+    monkeypatch.setattr(report, "render", small_render, raising=False)
+    out = copy_of(previous_out, tmp_path)
+    real_replace = os.replace
+    sent: list[str] = []
+
+    def replace(src: Any, dst: Any) -> None:
+        if Path(dst).parent == out and not sent:
+            sent.append(Path(dst).name)
+            os.kill(os.getpid(), signal.SIGINT)
+        real_replace(src, dst)
+
+    monkeypatch.setattr(os, "replace", replace)
+    res = _invoke(["run", str(cli_spec), "--out", str(out), *CLI_ARGS, "--quiet", "--json"])
+    assert sent == ["junit.xml"]  # renamed first, results.json last
+    assert res.exit_code == Exit.ANALYSIS_FAILED, res.output
+    error = json.loads(res.stdout)["error"]
+    assert error.startswith("interrupted after this run's results were written"), error
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # the handler is restored
+    assert sorted(p.name for p in out.iterdir()) == [".cache", "junit.xml", "report.html", "results.json"]
+    doc = json.loads((out / "results.json").read_text())
+    assert doc["scan"]["run"]["computed"] == 0  # this run's (the previous one computed every point)
+    assert json.loads((previous_out / "results.json").read_text())["scan"]["run"]["cached"] == 0
+    assert (out / "junit.xml").read_bytes() == (previous_out / "junit.xml").read_bytes()  # deterministic
+
+
+def test_deferred_sigint_delivers_the_signal_after_the_block() -> None:
+    from shaftcheck.cli.common import deferred_sigint
+
+    steps: list[str] = []
+    with pytest.raises(KeyboardInterrupt), deferred_sigint():
+        os.kill(os.getpid(), signal.SIGINT)
+        steps.append("after the signal")  # the block is not cut
+    assert steps == ["after the signal"]
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    with pytest.raises(ValueError), deferred_sigint():  # the block's own exception wins
+        os.kill(os.getpid(), signal.SIGINT)
+        raise ValueError("x")
+    with deferred_sigint():  # no signal, nothing raised
+        steps.append("quiet")
+    assert steps[-1] == "quiet"
+
+
+def test_cli_real_ctrl_c_during_the_post_analyses_exits_3_and_writes_nothing(
+    cli_spec, previous_out, tmp_path
+) -> None:
+    # a real SIGINT to the process group while the post-analyses run (the scan came from the cache):
+    # the old code took numba's SystemError for a failure of the post-analyses and exited 0
+    out = copy_of(previous_out, tmp_path)
+    before = files_of(out)
+    n = cache_entries(out / ".cache")
+    proc = _cli(["run", str(cli_spec), "--out", str(out), "--executor", "serial", "--format", "json,junit"])
+    assert proc.stderr is not None
+    seen = []
+    for row in proc.stderr:
+        seen.append(row)
+        if row.startswith("post-analyses:"):
+            os.killpg(proc.pid, signal.SIGINT)
+            break
+    _, err = proc.communicate(timeout=60)
+    err = "".join(seen) + err
+    assert proc.returncode == Exit.ANALYSIS_FAILED, err
+    text = " ".join(err.split())
+    assert "interrupted: finished grid points are cached; run again to resume (the scan had" in text, text
+    assert "Traceback" not in err and "SystemError" not in err
+    assert files_of(out) == before
+    assert cache_entries(out / ".cache") == n
+
+
+def test_cli_post_analysis_failure_keeps_the_verdict_but_says_the_checks_are_missing(
+    cli_spec, previous_out, tmp_path, monkeypatch
+) -> None:
+    # a genuine failure of the post-analyses (here a defect injected into them): the verdict rests on
+    # the scan (docs/verdict.md §8) and keeps exit 0, but its summary, in results.json, in --json and on
+    # the terminal (also with --quiet), says that the convergence checks are missing
+    import shaftcheck.pipeline as pipeline
+
+    def broken(*_args: Any, **_kwargs: Any) -> Any:
+        raise RuntimeError("defect in the post-analyses")
+
+    monkeypatch.setattr(pipeline, "post_analyses", broken)
+    out = copy_of(previous_out, tmp_path)
+    args = ["run", str(cli_spec), "--out", str(out), "--executor", "serial", "--format", "json"]
+    missing = "the convergence checks (dt halving, coupling scheme) and the worst-case histories are missing"
+    res = _invoke([*args, "--quiet"])
+    assert res.exit_code == Exit.OK, res.output
+    last = " ".join(res.stdout.strip().splitlines()[-3:])
+    assert last.startswith("COMPLIANT (exit 0)") and missing in " ".join(last.split()), res.stdout
+    doc = json.loads((out / "results.json").read_text())
+    assert "post" not in doc and missing in doc["verdict"]["summary"]
+    (note,) = [n for n in doc["verdict"]["notices"] if n["kind"] == "post"]
+    assert note["severity"] == "warning" and "RuntimeError: defect in the post-analyses" in note["message"]
+    res = _invoke([*args, "--json"])
+    summary = json.loads(res.stdout)
+    assert res.exit_code == Exit.OK and summary["verdict"] == "compliant" and missing in summary["summary"]
+
+
+def test_cli_unexpected_exception_outside_the_scan_is_named_without_a_traceback(
+    cli_spec, previous_out, tmp_path, monkeypatch
+) -> None:
+    # a defect after the scan (here injected into building the results document): exit 3, the
+    # exception and the stage named, no traceback, the previous outputs untouched
+    import shaftcheck.verdict as verdict
+
+    def broken(*_args: Any, **_kwargs: Any) -> Any:
+        raise TypeError("defect in the results document")
+
+    monkeypatch.setattr(verdict, "build_results", broken)
+    out = copy_of(previous_out, tmp_path)
+    before = files_of(out)
+    res = _invoke(["run", str(cli_spec), "--out", str(out), "--executor", "serial", "--quiet"])
+    assert res.exit_code == Exit.ANALYSIS_FAILED, res.output
+    text = " ".join(res.output.split())
+    assert "analysis failed: unexpected TypeError after the scan: defect in the results document" in text
+    assert "defect in shaftcheck" in text and "Traceback" not in text
+    assert files_of(out) == before

@@ -1,10 +1,17 @@
-"""Helpers shared by the CLI commands: exit codes, JSON output, loading a spec with clean errors."""
+"""Helpers shared by the CLI commands: exit codes, JSON output, loading a spec with clean errors, checking
+an output directory before any work, and holding Ctrl-C back during a step that must not be cut."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
+import os
+import signal
 import sys
+import tempfile
+import threading
+from collections.abc import Iterator
 from enum import IntEnum
 from pathlib import Path
 from typing import Any, NoReturn
@@ -89,3 +96,65 @@ def load_spec_or_exit(path: Path, as_json: bool = False):  # -> Spec
         return load_spec(path)
     except Exception as exc:
         handle_errors(exc, as_json)
+
+
+def os_reason(exc: OSError) -> str:
+    """An OSError in words: the system's message, and the file it names when there is one."""
+    reason = exc.strerror or str(exc)
+    return f"{reason} ({exc.filename})" if exc.filename else reason
+
+
+def output_directory_problem(path: Path) -> str | None:
+    """Why no file can be written into the directory ``path``, or None when files can.
+
+    The directory (and any missing parent) is created; then a temporary probe file is created in it
+    and removed again, so that a directory that exists but refuses new files (permissions, a read-only
+    or full file system) is found as well. Meant to run before any analysis, so that an unusable
+    ``--out`` is reported at once rather than after the scan."""
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=".shaftcheck-probe-", suffix=".part", dir=path)
+    except OSError as exc:
+        name = None if exc.filename is None else Path(os.fsdecode(exc.filename))
+        if name is None or path in (name, name.parent):  # the directory or the probe: already named
+            return exc.strerror or str(exc)
+        return os_reason(exc)  # a parent directory
+    try:
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        return f"the probe file could not be removed: {os_reason(exc)}"
+    return None
+
+
+def check_output_directory(path: Path, as_json: bool = False) -> None:
+    """Create ``path`` and make sure files can be written into it; else exit 2 (bad input) with
+    ``cannot write to the output directory '...': <reason>``."""
+    problem = output_directory_problem(path)
+    if problem is not None:
+        fail(f"cannot write to the output directory {str(path)!r}: {problem}", Exit.BAD_INPUT, as_json)
+
+
+@contextlib.contextmanager
+def deferred_sigint() -> Iterator[None]:
+    """Hold Ctrl-C (SIGINT) back while the block runs; act on it when the block has finished.
+
+    For a short step that must not be cut in two, such as renaming a finished set of output files into
+    place. A SIGINT that arrives meanwhile is remembered and delivered to the previous handler at the
+    end (Python's default handler raises KeyboardInterrupt there). If the block raises, its exception
+    wins. Signal handlers can only be set in the main thread, and a SIGINT that is ignored stays
+    ignored: in both cases the block simply runs."""
+    previous = signal.getsignal(signal.SIGINT)
+    if threading.current_thread() is not threading.main_thread() or previous in (signal.SIG_IGN, None):
+        yield
+        return
+    caught: list[int] = []
+    signal.signal(signal.SIGINT, lambda signum, _frame: caught.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if caught:
+        if not callable(previous):  # SIG_DFL: the process would have stopped; stop the Python way
+            raise KeyboardInterrupt
+        previous(signal.SIGINT, None)  # Python's default handler raises KeyboardInterrupt

@@ -1,16 +1,24 @@
 """``shaftcheck run`` (the whole analysis: scan, checks, results.json, junit.xml, dossier) and
 ``shaftcheck diff`` (compare two results documents).
 
-Exit codes of ``run`` (DESIGN §1): 0 compliant, 1 not compliant, 2 bad input, 3 analysis failed.
+Exit codes of ``run`` (DESIGN §1): 0 compliant, 1 not compliant, 2 bad input (also an output directory
+that cannot be written, found before any work), 3 analysis failed (also a run stopped by Ctrl-C at any
+stage, and results that could not be written after the scan, e.g. a full disk).
 ``diff`` exits 1 when a check turns from pass to fail, 2 when a file is not a results document, else 0.
 """
 
 from __future__ import annotations
 
+import contextlib
+import errno
 import math
+import os
+import shutil
 import sys
+import tempfile
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated, Any, NoReturn
 
 import typer
 from rich.panel import Panel
@@ -19,7 +27,9 @@ from rich.table import Table
 from shaftcheck.cli import app
 from shaftcheck.cli.common import (
     Exit,
+    check_output_directory,
     console,
+    deferred_sigint,
     fail,
     handle_errors,
     load_spec_or_exit,
@@ -151,7 +161,11 @@ def _json_summary(
 
 
 def _render_dossier(doc: dict[str, Any], out: Path, formats: list[str]) -> tuple[list[str], str | None]:
-    """Render the dossier with ``shaftcheck.report.render`` if this version has it."""
+    """Render the dossier with ``shaftcheck.report.render`` if this version has it.
+
+    A renderer failure is a note (the verdict stands), except a failure to write a file into ``out``
+    (an OSError naming a file there, or a full disk: the caller reports it, exit 3) and Ctrl-C,
+    including a KeyboardInterrupt carried by another exception: those propagate."""
     wanted = [f for f in formats if f in ("pdf", "html")]
     if not wanted:
         return [], None
@@ -165,12 +179,186 @@ def _render_dossier(doc: dict[str, Any], out: Path, formats: list[str]) -> tuple
     try:
         written = render(doc, out, wanted)
     except Exception as exc:  # the verdict stands; the dossier failure is reported
+        if _carries_interrupt(exc) or (isinstance(exc, OSError) and _is_write_failure(exc, out)):
+            raise
         return [], f"dossier not rendered: {type(exc).__name__}: {exc}"
     if isinstance(written, dict):
         return [str(w) for w in written.values()], None
     if isinstance(written, list | tuple):
         return [str(w) for w in written], None
     return [str(out / f"report.{f}") for f in wanted], None
+
+
+# an OSError that names no file is a failure to store data when it has one of these codes
+_STORAGE_ERRNOS = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EROFS, errno.EIO})
+
+
+def _is_write_failure(exc: OSError, directory: Path) -> bool:
+    """Whether ``exc`` is a failure to write into ``directory`` (rather than, say, an unreadable font).
+    shaftcheck.atomic names the target in every error of a write, so a file in ``directory`` decides."""
+    if exc.filename is None:
+        return exc.errno in _STORAGE_ERRNOS
+    return Path(os.fsdecode(exc.filename)).parent == directory
+
+
+def _carries_interrupt(exc: BaseException) -> bool:
+    """Ctrl-C, also when a compiled (numba) call turned it into a SystemError that carries it."""
+    from shaftcheck.scan.runner import carries_keyboard_interrupt
+
+    return carries_keyboard_interrupt(exc)
+
+
+# the stages of a run, for the message after Ctrl-C or an unexpected exception
+SETUP, SCAN, POST, WRITE, WRITTEN = "setup", "scan", "post", "write", "written"
+STAGE_WORDS = {
+    SETUP: "before the scan",
+    SCAN: "during the scan",
+    POST: "after the scan",
+    WRITE: "while writing the outputs",
+    WRITTEN: "after writing the outputs",
+}
+
+MISSING_CONVERGENCE = (
+    "the convergence checks (dt halving, coupling scheme) and the worst-case histories are missing: "
+    "the post-analyses failed"
+)
+
+
+def interrupted_message(stage: str, out: Path, cache: Path | None) -> str:
+    """What a Ctrl-C at ``stage`` of ``shaftcheck run`` leaves behind, in one line.
+
+    Before the outputs are renamed into place (every stage but WRITTEN) no file in ``out`` has changed:
+    the outputs are staged and moved into place together. With a cache the finished grid points are
+    in it and a rerun resumes; with ``--no-cache`` nothing was kept."""
+    unchanged = f"no results were written ({str(out)!r} is as it was)"
+    if stage == SETUP:
+        return f"interrupted before the scan started: no grid point was computed; {unchanged}"
+    if stage == WRITTEN:
+        return (
+            f"interrupted after this run's results were written: the files in {str(out)!r} are complete "
+            "and are this run's, but the summary was not shown (results.json holds the verdict)"
+        )
+    if cache is None:
+        kept = (
+            "interrupted: nothing was kept (--no-cache: the grid points computed so far are lost); "
+            "a rerun starts from the beginning"
+        )
+    else:
+        kept = "interrupted: finished grid points are cached; run again to resume"
+        if stage != SCAN:
+            kept += " (the scan had finished: the rerun takes its grid points from the cache)"
+    return f"{kept}; {unchanged}"
+
+
+def _output_failed(
+    target: Path, exc: OSError, out: Path, cache: Path | None, replaced: list[str], as_json: bool
+) -> NoReturn:
+    """Exit 3 after an output file could not be written (a full disk is not bad input)."""
+    reason = exc.strerror or str(exc)
+    if replaced:
+        state = (
+            f"{', '.join(replaced)} already replaced by this run's, the other files in {str(out)!r} "
+            "are the previous run's"
+        )
+    else:
+        state = f"the previous results in {str(out)!r} are unchanged"
+    if cache is not None:
+        tail = (
+            f"the scan results are in the result cache {str(cache)!r}: rerunning the same command after "
+            "freeing space (or removing the cause) recomputes no finished grid point"
+        )
+    else:
+        tail = "no result cache is in use (--no-cache): a rerun computes the scan again"
+    fail(f"cannot write {str(target)!r}: {reason}; {state}; {tail}", Exit.ANALYSIS_FAILED, as_json)
+
+
+def _final_name(filename: Any, staging: Path, out: Path) -> Path | None:
+    """The output file that an OSError naming ``filename`` (in the staging directory) was about."""
+    if filename is None:
+        return None
+    path = Path(os.fsdecode(filename))
+    if path.parent != staging:
+        return path
+    name = path.name
+    if name.startswith(".") and name.endswith(".part"):  # the temporary sibling .NAME.XXXXXXXX.part
+        name = name[1 : -len(".part")].rsplit(".", 1)[0]
+    return out / name
+
+
+def _fsync_dir(directory: Path) -> None:
+    """Best-effort fsync of a directory, so that the renames into it survive a power loss."""
+    with contextlib.suppress(OSError):
+        fd = os.open(directory, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+
+
+def _write_outputs(
+    doc: dict[str, Any], state: _RunState, fmts: list[str], as_json: bool
+) -> tuple[list[str], str | None]:
+    """Write results.json, junit.xml and the dossier into ``state.out`` as one set: all into a staging
+    directory inside it first, then renamed into place together with Ctrl-C held back, results.json
+    last; ``state.stage`` becomes WRITTEN as soon as the set is in place.
+
+    Whatever stops the writing before the renames (Ctrl-C, a full disk, a renderer that cannot write),
+    the files in ``out`` are the previous run's, byte for byte, and the staging directory is removed.
+    An OSError exits 3 naming the file (:func:`_output_failed`). Returns the paths written and the
+    dossier note (None, or why the dossier was not rendered)."""
+    from shaftcheck.verdict import save_results, write_junit
+
+    out, cache = state.out, state.cache
+
+    try:
+        staging = Path(tempfile.mkdtemp(prefix=".shaftcheck-run-", suffix=".part", dir=out))
+    except OSError as exc:
+        _output_failed(out, exc, out, cache, [], as_json)
+    replaced: list[str] = []
+    target: Path | None = out / "results.json"
+    try:
+        save_results(doc, staging / "results.json")
+        names = ["results.json"]
+        if "junit" in fmts:
+            target = out / "junit.xml"
+            write_junit(doc, staging / "junit.xml")
+            names.insert(0, "junit.xml")
+        target = None  # the dossier: the error names its file
+        dossier, note = _render_dossier(doc, staging, fmts)
+        kept_elsewhere = []
+        for w in dossier:
+            if Path(w).parent == staging:
+                names.insert(-1, Path(w).name)
+            else:  # a renderer that wrote outside the directory it was given
+                kept_elsewhere.append(w)
+        with deferred_sigint():  # the set goes into place whole
+            for name in names:
+                target = out / name
+                os.replace(staging / name, target)
+                replaced.append(name)
+            _fsync_dir(out)
+            state.stage = WRITTEN  # before a Ctrl-C held back meanwhile is acted on
+    except OSError as exc:
+        name = target if target is not None else _final_name(exc.filename, staging, out)
+        _output_failed(name or out, exc, out, cache, replaced, as_json)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+    return [str(out / n) for n in names] + kept_elsewhere, note
+
+
+@dataclass
+class _RunState:
+    """How far a run got (for the message after Ctrl-C)."""
+
+    out: Path
+    cache: Path | None
+    stage: str = SETUP
+
+
+def _interrupted(state: _RunState, as_json: bool) -> NoReturn:
+    """Exit 3 after Ctrl-C with one message (``"interrupted": true`` in the JSON error object)."""
+    message = interrupted_message(state.stage, state.out, state.cache)
+    fail(message, Exit.ANALYSIS_FAILED, as_json, {"interrupted": True})
 
 
 @app.command("run")
@@ -212,7 +400,8 @@ def run_command(
 ) -> None:
     """Run the rule ice analysis of FILE: scan, checks, results.json, junit.xml and the dossier.
 
-    Exit code 0 compliant, 1 not compliant, 2 bad input, 3 analysis failed.
+    Exit code 0 compliant, 1 not compliant, 2 bad input, 3 analysis failed (also: stopped by Ctrl-C,
+    or the results could not be written).
     """
     fmts = _parse_formats(formats, as_json)
     if executor is not None and executor not in EXECUTORS:
@@ -223,14 +412,47 @@ def run_command(
         fail(f"--dask needs the dask executor (got --executor {executor})", Exit.BAD_INPUT, as_json)
     if out.exists() and not out.is_dir():
         fail(f"--out {str(out)!r} exists and is not a directory", Exit.BAD_INPUT, as_json)
+    state = _RunState(out, None if no_cache else (cache_dir if cache_dir is not None else out / ".cache"))
+    try:
+        _run(state, file, fmts, quick, executor, workers, dask, quiet, as_json)
+    except typer.Exit:
+        raise
+    except KeyboardInterrupt:
+        _interrupted(state, as_json)
+    except Exception as exc:
+        if _carries_interrupt(exc):
+            _interrupted(state, as_json)
+        fail(
+            f"analysis failed: unexpected {type(exc).__name__} {STAGE_WORDS[state.stage]}: {exc} (this is a "
+            "defect in shaftcheck, not a property of the design: please report it with the input file)",
+            Exit.ANALYSIS_FAILED,
+            as_json,
+        )
+
+
+def _run(
+    state: _RunState,
+    file: Path,
+    fmts: list[str],
+    quick: bool,
+    executor: str | None,
+    workers: int | None,
+    dask: str | None,
+    quiet: bool,
+    as_json: bool,
+) -> NoReturn:
+    """The body of ``shaftcheck run``; ends with typer.Exit(verdict exit code). Advances
+    ``state.stage`` so that a Ctrl-C can be reported for what it left behind."""
+    out, cache = state.out, state.cache
     spec = load_spec_or_exit(file, as_json)
     say = (lambda msg: None) if quiet else (lambda msg: console.print(msg, markup=False, highlight=False))
     for w in spec.warnings:
         say(w.format())
+    check_output_directory(out, as_json)  # before any work: an unusable --out is bad input (exit 2)
 
     from shaftcheck import pipeline
     from shaftcheck.model import build_model
-    from shaftcheck.verdict import build_results, save_results, write_junit
+    from shaftcheck.verdict import build_results
     from shaftcheck.verdict.checks import notice
 
     try:
@@ -242,7 +464,6 @@ def run_command(
         fail(f"cannot plan the scan: {exc}", Exit.BAD_INPUT, as_json)
 
     ex = "dask" if dask is not None else (executor or spec.analysis.executor)
-    cache = None if no_cache else (cache_dir if cache_dir is not None else out / ".cache")
     say(
         f"{spec.vessel.name}: {plan.n_units} grid points ({len(plan.cases)} case(s) x "
         f"{len(plan.speeds)} speed(s) "
@@ -250,6 +471,7 @@ def run_command(
         + (" (QUICK scan: not for submission)" if quick else "")
     )
     progress, bar = _progress_bar(not quiet and console.is_terminal)
+    state.stage = SCAN
     try:
         with bar:
             scan = pipeline.run_scan(
@@ -263,24 +485,28 @@ def run_command(
             )
     except ShaftcheckError as exc:
         handle_errors(exc, as_json)
-    except KeyboardInterrupt:
-        fail(
-            "interrupted: finished grid points are cached; run again to resume", Exit.ANALYSIS_FAILED, as_json
-        )
     except Exception as exc:  # executor/infrastructure failures: exit 3, no traceback
+        if _carries_interrupt(exc):
+            raise
         fail(f"analysis failed: {type(exc).__name__}: {exc}", Exit.ANALYSIS_FAILED, as_json)
 
+    state.stage = POST
     post = None
     post_note = None
     post_fn = getattr(pipeline, "post_analyses", None)
-    if post_fn is not None and scan.ok.any():
-        say("post-analyses: worst-case histories, band amplitudes, dt and coupling checks")
-        try:
-            post = post_fn(line, plan, scan)
-        except Exception as exc:  # a notice; the scan verdict stands
-            post_note = (
-                f"post-analyses failed ({type(exc).__name__}: {exc}): no histories or convergence checks"
-            )
+    if scan.ok.any():
+        if post_fn is None:
+            post_note = "post-analyses not available in this shaftcheck: no histories or convergence checks"
+        else:
+            say("post-analyses: worst-case histories, band amplitudes, dt and coupling checks")
+            try:
+                post = post_fn(line, plan, scan)
+            except Exception as exc:  # a notice, and the verdict's summary says what is missing
+                if _carries_interrupt(exc):  # Ctrl-C inside a compiled call: not a failure
+                    raise
+                post_note = (
+                    f"post-analyses failed ({type(exc).__name__}: {exc}): no histories or convergence checks"
+                )
     try:
         doc = build_results(spec, line, plan, scan, post)
     except ShaftcheckError as exc:
@@ -288,19 +514,13 @@ def run_command(
     except ValueError as exc:
         fail(f"analysis failed: {exc}", Exit.ANALYSIS_FAILED, as_json)
     if post_note:
+        # the verdict rests on the scan (docs/verdict.md §8) and keeps its status, but its summary (the
+        # line the terminal, --json and the dossier show) says that the convergence evidence is missing
         doc["verdict"]["notices"].append(notice("post", "warning", post_note))
+        doc["verdict"]["summary"] += f"; {MISSING_CONVERGENCE} (see the notices)"
 
-    written: list[str] = []
-    try:
-        save_results(doc, out / "results.json")
-        written.append(str(out / "results.json"))
-        if "junit" in fmts:
-            write_junit(doc, out / "junit.xml")
-            written.append(str(out / "junit.xml"))
-    except OSError as exc:
-        fail(f"cannot write to {str(out)!r}: {exc.strerror or exc}", Exit.BAD_INPUT, as_json)
-    dossier, dossier_note = _render_dossier(doc, out, fmts)
-    written += dossier
+    state.stage = WRITE
+    written, dossier_note = _write_outputs(doc, state, fmts, as_json)
 
     v = doc["verdict"]
     code = int(v["exit_code"])
