@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Sequence
 from dataclasses import asdict
 from typing import Any
 
@@ -49,24 +50,29 @@ def _cases(spec: Spec) -> list[int]:
     return [1, 2, 3, 4] if spec.analysis.cases == "all" else sorted(set(spec.analysis.cases))
 
 
-def _betas(spec: Spec, line: ShaftLine) -> list[float]:
+def _betas(spec: Spec, line: ShaftLine) -> tuple[list[float], list[list[float]]]:
+    """(beta0 label of each scanned inclination, per-joint beta0 [rad] or [] for 'the label at every
+    joint'). Each entry of ``analysis.inclinations`` is applied to every joint; without the list the one
+    point scanned starts every joint at its own design beta, labelled by the propeller-side (last) one."""
     if not line.joints:
-        return [0.0]
+        return [0.0], []
     if spec.analysis.inclinations:
-        return [float(b) for b in spec.analysis.inclinations]
-    return [float(line.joints[-1].beta0)]
+        return [float(b) for b in spec.analysis.inclinations], []
+    return [float(line.joints[-1].beta0)], [[float(j.beta0) for j in line.joints]]
 
 
-def highest_frequency(spec: Spec, line: ShaftLine, betas: list[float]) -> float:
+def highest_frequency(spec: Spec, line: ShaftLine, betas: Sequence[float | Sequence[float]]) -> float:
     """Highest natural frequency retained for the automatic time step [Hz]: the highest mode of the
     linearised line over the inclinations, or ``analysis.max_frequency`` when that is lower."""
     return highest_modes(spec, line, betas)[0]
 
 
-def highest_modes(spec: Spec, line: ShaftLine, betas: list[float]) -> tuple[float, float, float, str]:
+def highest_modes(
+    spec: Spec, line: ShaftLine, betas: Sequence[float | Sequence[float]]
+) -> tuple[float, float, float, str]:
     """(retained f_max, highest natural frequency, the next one down [Hz], the spring dominating the
-    highest mode) over the inclinations. The retained f_max is the highest natural frequency, or
-    ``analysis.max_frequency`` when that is lower."""
+    highest mode) over the inclinations (each one value for every joint, or one per joint). The
+    retained f_max is the highest natural frequency, or ``analysis.max_frequency`` when lower."""
     from shaftcheck.model.modes import modal_analysis
 
     top, below, dominant = 0.0, 0.0, "-"
@@ -210,7 +216,7 @@ def make_plan(spec: Spec, line: ShaftLine, quick: bool = False) -> ScanPlan:
                 milling={k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(mp).items()},
             )
         )
-    betas = _betas(spec, line)
+    betas, joint_betas = _betas(spec, line)
     speeds_raw, notes = speed_grid(spec, line, quick)
     gear = 1.0 / line.speed_ratio(line.propeller.body)  # motor speed / propeller speed
     q_rated = line.propeller.torque_at_rated
@@ -231,7 +237,7 @@ def make_plan(spec: Spec, line: ShaftLine, quick: bool = False) -> ScanPlan:
     a = spec.analysis
     modes = None
     if a.dt == "auto":
-        modes = highest_modes(spec, line, betas)
+        modes = highest_modes(spec, line, joint_betas or betas)
         f_max = modes[0]
         dt = [
             [
@@ -272,6 +278,7 @@ def make_plan(spec: Spec, line: ShaftLine, quick: bool = False) -> ScanPlan:
         speeds=speeds,
         phases_deg=phase_list,
         betas=betas,
+        joint_betas=joint_betas,
         dt=dt,
         settings=settings,
         bending=bend,
@@ -541,9 +548,19 @@ def post_analyses(
 
 
 def single_point_plan(
-    plan: ScanPlan, line: ShaftLine, case: int, rpm: float, beta: float, phase_deg: float, spec: Spec
+    plan: ScanPlan,
+    line: ShaftLine,
+    case: int,
+    rpm: float,
+    beta: float,
+    phase_deg: float,
+    spec: Spec,
+    joint_betas: Sequence[float] | None = None,
 ) -> ScanPlan:
-    """A one-unit, one-phase plan at an arbitrary speed with the same rule data and settings."""
+    """A one-unit, one-phase plan at an arbitrary speed with the same rule data and settings.
+
+    ``beta`` [rad] is the inclination label and, without ``joint_betas`` (one beta0 [rad] per joint),
+    the beta0 of every joint."""
     import copy
 
     from shaftcheck.scan.plan import SpeedPoint
@@ -572,6 +589,7 @@ def single_point_plan(
     p.cases = [plan.cases[ci]]
     p.speeds = [sp]
     p.betas = [beta]
+    p.joint_betas = [[float(x) for x in joint_betas]] if joint_betas is not None else []
     p.phases_deg = [phase_deg]
     a = spec.analysis
     if a.dt == "auto":
@@ -599,11 +617,15 @@ def simulate_point(
     from shaftcheck.solver.run import energy_terms
 
     plan = make_plan(spec, line)
-    beta = math.radians(beta_deg) if beta_deg is not None else plan.betas[0]
-    p = single_point_plan(plan, line, case, rpm, beta, phase_deg, spec)
+    nj = len(line.joints)
+    if beta_deg is not None:  # one inclination for every joint, as an entry of analysis.inclinations
+        beta, design = math.radians(beta_deg), None
+    else:  # the plan's first inclination (each joint at its design beta without analysis.inclinations)
+        beta, design = plan.betas[0], plan.beta_values(0, nj)
+    p = single_point_plan(plan, line, case, rpm, beta, phase_deg, spec, design)
     inputs = scan_inputs(line, p)
     h = unit_history(inputs.system, inputs.coord_ratios, p, (0, 0, 0), phase_deg, inputs.ice[(0, 0)])
-    sysa = inputs.system.with_betas(np.full(inputs.system.joint_f.shape[0], beta))
+    sysa = inputs.system.with_betas(np.array(p.beta_values(0, nj), dtype=float))
     n = h.t.size
     kin, pot, pdiss, pin = (np.zeros(n) for _ in range(4))
     pb, mb = int(sysa.load_i[1]), int(sysa.load_i[0])

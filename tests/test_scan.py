@@ -143,3 +143,71 @@ def test_scan_result_json_round_trip(small, tmp_path):
     _same(res, back)
     fig = back.plot_speed_sweep(0, allowable=5e4, allowable_label="0.8 T_Kmax")
     assert fig.axes and fig.axes[0].get_xlabel() == "propeller speed [rpm]"
+
+
+def _design_spec(examples, uj1_beta: str):
+    """The main example without analysis.inclinations and with UJ1 (a fixed joint) at ``uj1_beta``."""
+    from shaftcheck.spec import load_spec_text
+
+    text = (examples / "polar_tug.yaml").read_text(encoding="utf-8")
+    assert (
+        text.count("      beta: 5 deg\n") == 2 and text.count("  inclinations: [3 deg, 5 deg, 8 deg]\n") == 1
+    )
+    text = text.replace("      beta: 5 deg\n", f"      beta: {uj1_beta}\n", 1)
+    text = text.replace("  inclinations: [3 deg, 5 deg, 8 deg]\n", "")
+    return load_spec_text(text, "design.yaml")
+
+
+def _one_point(plan, phases=(0.0, 180.0)):
+    p = copy.deepcopy(plan)
+    p.cases, p.speeds = [plan.cases[0]], [plan.speeds[len(plan.speeds) // 2]]
+    p.dt = [[plan.dt[0][len(plan.speeds) // 2]]]
+    p.phases_deg = list(phases)
+    p.settings["settle_revolutions"] = 4.0
+    return p
+
+
+def test_without_inclinations_every_joint_starts_at_its_own_design_beta(examples):
+    # DESIGN §4 / docs/input.md: without analysis.inclinations each joint starts at its own beta; the
+    # point is labelled by the propeller-side joint (UJ2, 5 deg). UJ1 is a fixed joint at 3 deg here.
+    from shaftcheck.model.modes import modal_analysis
+    from shaftcheck.verdict import build_results
+
+    spec = _design_spec(examples, "3 deg")
+    line = build_model(spec)
+    plan = make_plan(spec, line)
+    assert plan.betas == [pytest.approx(math.radians(5.0), rel=1e-15)]
+    assert np.allclose(plan.joint_betas, [[math.radians(3.0), math.radians(5.0)]], rtol=1e-15)
+    # the automatic step follows the modes of the design inclinations (modal_analysis' own default)
+    assert plan.f_max == pytest.approx(float(np.max(modal_analysis(line).natural_frequencies_hz)), rel=1e-12)
+    p = _one_point(plan)
+    res = run_scan(line, p, executor="serial")
+    assert res.ok.all()
+    uj1 = res.joint_names.index("UJ1")
+    # a fixed joint keeps its design inclination (its envelope is that value, exactly)
+    assert np.all(res.beta_max[..., uj1] == math.radians(3.0))
+    assert np.all(res.beta_min[..., uj1] == math.radians(3.0))
+    # the values are used: both joints at 5 deg (what the scan did before) gives other peak torques
+    both = copy.deepcopy(p)
+    both.joint_betas = []
+    other = run_scan(line, both, executor="serial")
+    rel = np.max(np.abs(res.peak_abs() - other.peak_abs())) / np.max(other.peak_abs())
+    assert rel > 1e-4, rel
+    doc = build_results(spec, line, p, res)
+    assert doc["scan"]["grid"]["joint_betas_deg"] == [[pytest.approx(3.0), pytest.approx(5.0)]]
+    assert doc["scan"]["grid"]["betas_deg"] == [pytest.approx(5.0)]
+
+
+def test_design_inclinations_equal_the_same_inclination_listed(examples):
+    # both joints at 5 deg by design (no list) and analysis.inclinations: [5 deg] are the same model:
+    # the scans must agree bit for bit
+    design = _design_spec(examples, "5 deg")
+    listed = load_spec(examples / "polar_tug.yaml")
+    line_d, line_l = build_model(design), build_model(listed)
+    plan_d = _one_point(make_plan(design, line_d))
+    plan_l = _one_point(make_plan(listed, line_l))
+    plan_l.betas, plan_l.joint_betas = [plan_l.betas[1]], []
+    plan_l.dt = plan_d.dt  # the listed plan's step follows its highest mode over 3, 5 and 8 deg
+    assert plan_d.speeds == plan_l.speeds and plan_d.betas == plan_l.betas
+    a, b = run_scan(line_d, plan_d, executor="serial"), run_scan(line_l, plan_l, executor="serial")
+    _same(a, b)

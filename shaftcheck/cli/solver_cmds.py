@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import typer
@@ -31,8 +32,15 @@ def simulate(
     from shaftcheck.pipeline import simulate_point
 
     spec = load_spec_or_exit(file, as_json)
-    if speed <= 0:
-        fail("--speed must be positive (rpm)", Exit.BAD_INPUT, as_json)
+    if not (math.isfinite(speed) and speed > 0):
+        fail(f"--speed must be a positive number of rpm, got {speed:g}", Exit.BAD_INPUT, as_json)
+    if not math.isfinite(phase):
+        fail(f"--phase must be a finite angle in deg, got {phase:g}", Exit.BAD_INPUT, as_json)
+    if beta is not None:
+        # the same rules as an entry of analysis.inclinations (in [0, 45) deg, not 0 for a dynamic joint)
+        problem = spec.inclination_problem(math.radians(beta)) if math.isfinite(beta) else "not finite"
+        if problem:
+            fail(f"--beta {beta:g}: {problem}", Exit.BAD_INPUT, as_json)
     try:
         line = build_model(spec)
         result = simulate_point(spec, line, case, speed, phase % 360.0, beta)

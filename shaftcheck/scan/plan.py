@@ -66,13 +66,25 @@ class ScanPlan:
     cases: list[CasePlan]
     speeds: list[SpeedPoint]
     phases_deg: list[float]
-    betas: list[float]  # rad, applied to every joint of the line
+    betas: list[float]  # rad, the inclination beta0 of each scanned point (its label in every output)
     dt: list[list[float]]  # [case][speed] time step [s] (same for every inclination)
     settings: dict[str, Any]  # SolverSettings fields except dt
     bending: dict[str, Any]  # ice bending model: enabled, scale, radius_fraction, distance, F_b
     quick: bool = False
     notes: list[str] = field(default_factory=list)
     f_max: float = 0.0  # highest natural frequency retained for the automatic time step [Hz]
+    # rad, per scanned inclination the beta0 of every joint; empty: betas[b] for every joint (an entry
+    # of analysis.inclinations). Without analysis.inclinations each joint starts at its design beta.
+    joint_betas: list[list[float]] = field(default_factory=list)
+
+    def beta_values(self, b: int, n_joints: int) -> list[float]:
+        """beta0 [rad] of each of the ``n_joints`` joints at scanned inclination ``b``."""
+        if self.joint_betas:
+            values = [float(x) for x in self.joint_betas[b]]
+            if len(values) != n_joints:
+                raise ValueError(f"the plan has {len(values)} joint inclination(s) for {n_joints} joint(s)")
+            return values
+        return [float(self.betas[b])] * n_joints
 
     @property
     def n_units(self) -> int:
@@ -99,6 +111,7 @@ class ScanPlan:
             "quick": self.quick,
             "notes": list(self.notes),
             "f_max": self.f_max,
+            "joint_betas": [list(r) for r in self.joint_betas],
         }
 
     @staticmethod
@@ -114,6 +127,7 @@ class ScanPlan:
             quick=bool(d.get("quick", False)),
             notes=list(d.get("notes", [])),
             f_max=float(d.get("f_max", 0.0)),
+            joint_betas=[[float(x) for x in r] for r in d.get("joint_betas", [])],
         )
 
     def digest(self) -> str:

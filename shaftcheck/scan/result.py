@@ -153,8 +153,8 @@ class ScanResult:
         for j in range(J):
             if j not in dynamic_joints:
                 for b in range(B):
-                    r.beta_max[:, :, b, :, j] = plan.betas[b]
-                    r.beta_min[:, :, b, :, j] = plan.betas[b]
+                    r.beta_max[:, :, b, :, j] = plan.beta_values(b, J)[j]
+                    r.beta_min[:, :, b, :, j] = plan.beta_values(b, J)[j]
         return r
 
     # ---- reductions -------------------------------------------------------------------------------

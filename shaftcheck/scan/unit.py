@@ -145,7 +145,7 @@ def unit_steady_state(
 ) -> tuple[SystemArrays, OperatingPoint, SolverSettings, SteadyState]:
     """Steady state of unit (c, s, b) snapshotted at ``phases_rad``."""
     nj = sysa.joint_f.shape[0]
-    sysb = sysa.with_betas(np.full(nj, plan.betas[b]))
+    sysb = sysa.with_betas(np.array(plan.beta_values(b, nj), dtype=float))
     op = operating_point(sysb, plan, s, coord_ratios)
     st = settings_for(plan, c, s)
     steady = steady_state(sysb, op, st, phases_rad, where(plan, c, s, b))

@@ -783,8 +783,8 @@ def default_campbells(spec: Spec, line: ShaftLine, plan: ScanPlan) -> list[Campb
     op = operating_speed_range(spec, line)
     top = max(op[1], line.propeller.rated_speed, line.propeller.bollard_speed or 0.0)
     out = []
-    for b in plan.betas:
-        beta = b if line.joints else None
+    for b in range(len(plan.betas)):
+        beta = plan.beta_values(b, len(line.joints)) if line.joints else None
         out.append(
             campbell(line, (0.0, 1.25 * top), beta=beta, operating_range=op, modal=modal_analysis(line, beta))
         )

@@ -164,9 +164,9 @@ def model_section(line: ShaftLine) -> dict[str, Any]:
     return d
 
 
-def modal_results(line: ShaftLine, betas: Sequence[float]) -> list[ModalResult]:
-    """Linearised modal analysis at every scanned inclination (one with the design values when the line
-    has no joint)."""
+def modal_results(line: ShaftLine, betas: Sequence[float | Sequence[float]]) -> list[ModalResult]:
+    """Linearised modal analysis at every scanned inclination (one value for every joint, or one per
+    joint [rad]); one with the design values when the line has no joint."""
     from shaftcheck.model.modes import modal_analysis
 
     if not line.joints:
@@ -175,7 +175,7 @@ def modal_results(line: ShaftLine, betas: Sequence[float]) -> list[ModalResult]:
 
 
 def campbell_results(
-    spec: Spec, line: ShaftLine, modes: Sequence[ModalResult], betas: Sequence[float]
+    spec: Spec, line: ShaftLine, modes: Sequence[ModalResult], betas: Sequence[float | Sequence[float]]
 ) -> list[CampbellResult]:
     """Campbell diagram over 0 .. 1.25 x the highest operating speed at every scanned inclination."""
     from shaftcheck.model.assemble import operating_speed_range
@@ -183,7 +183,7 @@ def campbell_results(
 
     op = operating_speed_range(spec, line)
     top = max(op[1], line.propeller.rated_speed, line.propeller.bollard_speed or 0.0)
-    bs: Sequence[float | None] = list(betas) if line.joints else [None]
+    bs: Sequence[float | Sequence[float] | None] = list(betas) if line.joints else [None]
     return [
         campbell(line, (0.0, 1.25 * top), beta=b, operating_range=op, modal=m)
         for b, m in zip(bs, modes, strict=True)
@@ -310,6 +310,11 @@ def scan_section(scan: ScanResult) -> dict[str, Any]:
             "kinds": [s.kind for s in plan.speeds],
             "labels": [s.label for s in plan.speeds],
             "betas_deg": scan.betas_deg.tolist(),
+            # beta0 of every joint at each scanned inclination (betas_deg is each point's label)
+            "joint_betas_deg": [
+                [math.degrees(x) for x in plan.beta_values(b, len(scan.joint_names))]
+                for b in range(len(plan.betas))
+            ],
             "phases_deg": list(plan.phases_deg),
         },
         "units_ok": ok.tolist(),
@@ -364,8 +369,9 @@ def build_results(
     dict
         Plain JSON data; ValueError if any number is not finite.
     """
-    modes = modal_results(line, plan.betas)
-    campbells = campbell_results(spec, line, modes, plan.betas)
+    joint_betas = [plan.beta_values(b, len(line.joints)) for b in range(len(plan.betas))]
+    modes = modal_results(line, joint_betas)
+    campbells = campbell_results(spec, line, modes, joint_betas)
     ev = evaluate(spec, line, plan, scan, campbells)
     from shaftcheck.model.assemble import operating_speed_range
     from shaftcheck.model.campbell import campbell
