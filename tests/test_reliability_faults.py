@@ -553,6 +553,26 @@ def test_cli_output_directory_that_cannot_be_created(cli_spec, tmp_path, monkeyp
     assert blocker.read_text() == "x"
 
 
+def test_cli_cache_directory_that_cannot_be_created_is_bad_input(cli_spec, tmp_path, monkeypatch) -> None:
+    # --cache-dir below a regular file (ENOTDIR): found before any work like --out, exit 2, naming it
+    import shaftcheck.pipeline as pipeline
+
+    monkeypatch.setattr(pipeline, "make_plan", _never)
+    monkeypatch.setattr(pipeline, "run_scan", _never)
+    blocker = tmp_path / "a-file"
+    blocker.write_text("x")
+    cache = blocker / "cache"
+    out = tmp_path / "out"
+    args = ["run", str(cli_spec), "--out", str(out), "--cache-dir", str(cache), "--format", "json", "--quiet"]
+    res = _invoke([*args, "--json"])
+    assert res.exit_code == Exit.BAD_INPUT, res.output
+    doc = json.loads(res.stdout)
+    assert doc["error"] == (
+        f"cannot write to the result cache directory (--cache-dir) {str(cache)!r}: Not a directory"
+    ), doc
+    assert not (out / "results.json").exists() and blocker.read_text() == "x"
+
+
 @pytest.mark.parametrize("no_cache", [False, True])
 def test_cli_output_directory_that_refuses_files_is_found_before_any_work(
     cli_spec, tmp_path, monkeypatch, no_cache

@@ -127,12 +127,12 @@ def output_directory_problem(path: Path) -> str | None:
     return None
 
 
-def check_output_directory(path: Path, as_json: bool = False) -> None:
+def check_output_directory(path: Path, as_json: bool = False, what: str = "the output directory") -> None:
     """Create ``path`` and make sure files can be written into it; else exit 2 (bad input) with
-    ``cannot write to the output directory '...': <reason>``."""
+    ``cannot write to <what> '...': <reason>``."""
     problem = output_directory_problem(path)
     if problem is not None:
-        fail(f"cannot write to the output directory {str(path)!r}: {problem}", Exit.BAD_INPUT, as_json)
+        fail(f"cannot write to {what} {str(path)!r}: {problem}", Exit.BAD_INPUT, as_json)
 
 
 @contextlib.contextmanager

@@ -449,6 +449,8 @@ def _run(
     for w in spec.warnings:
         say(w.format())
     check_output_directory(out, as_json)  # before any work: an unusable --out is bad input (exit 2)
+    if cache is not None and cache != out / ".cache":  # the same for a --cache-dir of the user's
+        check_output_directory(cache, as_json, "the result cache directory (--cache-dir)")
 
     from shaftcheck import pipeline
     from shaftcheck.model import build_model
