@@ -392,3 +392,40 @@ def test_cli_report_malformed_content_exits_2(doc, tmp_path):
     r = CliRunner().invoke(app, ["report", str(path), "--format", "html"])
     output = " ".join(r.output.split())
     assert r.exit_code == 2 and "malformed" in output and "Traceback" not in output
+
+
+def test_failed_grid_points_are_listed_with_phase_and_time(doc):
+    # docs/reliability.md: a failed grid point is a row of the solver section's failure table, with the
+    # ice start phase ("steady state" when it failed before the ice) and the time it happened
+    d = copy.deepcopy(doc)
+    d["scan"]["failures"] = [
+        {
+            "case": 1,
+            "speed_rpm": 300.0,
+            "beta0_deg": 5.0,
+            "phase_deg": 180.0,
+            "time_s": 0.25443,
+            "step": 1092,
+            "kind": "InclinationRangeError",
+            "detail": "a joint inclination left (0, 45) deg: joint 'UJ2' reached -0.006525 deg",
+            "message": "inclination out of range: ...",
+        },
+        {
+            "case": 2,
+            "speed_rpm": 450.0,
+            "beta0_deg": 3.0,
+            "phase_deg": None,
+            "time_s": None,
+            "step": None,
+            "kind": "ConvergenceError",
+            "detail": "static equilibrium at the operating speed did not converge in 50 Newton iterations",
+            "message": "not converged: ...",
+        },
+    ]
+    import html as html_lib
+
+    text = html_lib.unescape(_text(render_html(d, EPOCH)))
+    assert "Grid points that failed" in text
+    row = "1 300.0 5 180 0.2544 InclinationRangeError a joint inclination left (0, 45) deg: joint 'UJ2'"
+    assert row in text
+    assert "2 450.0 3 steady state – ConvergenceError static equilibrium" in text
