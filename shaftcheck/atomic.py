@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import IO
 
 
-def _fsync_directory(directory: Path) -> None:
+def fsync_directory(directory: Path) -> None:
     """Best-effort fsync of a directory (makes a rename durable; not every file system supports it)."""
     flags = os.O_RDONLY | getattr(os, "O_DIRECTORY", 0)
     try:
@@ -67,7 +67,7 @@ def atomic_open(
         if named is exc:
             raise
         raise named from exc
-    _fsync_directory(target.parent)
+    fsync_directory(target.parent)
 
 
 def _naming(exc: OSError, target: Path) -> OSError:

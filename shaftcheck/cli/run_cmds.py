@@ -24,6 +24,7 @@ import typer
 from rich.panel import Panel
 from rich.table import Table
 
+from shaftcheck.atomic import fsync_directory
 from shaftcheck.cli import app
 from shaftcheck.cli.common import (
     Exit,
@@ -57,7 +58,6 @@ def _parse_formats(text: str, as_json: bool) -> list[str]:
 
 def _progress_bar(enabled: bool):  # -> (callback, context manager)
     """A rich progress bar on stderr (grid points done/total, elapsed, ETA), or a no-op."""
-    import contextlib
 
     if not enabled:
         return None, contextlib.nullcontext()
@@ -285,16 +285,6 @@ def _final_name(filename: Any, staging: Path, out: Path) -> Path | None:
     return out / name
 
 
-def _fsync_dir(directory: Path) -> None:
-    """Best-effort fsync of a directory, so that the renames into it survive a power loss."""
-    with contextlib.suppress(OSError):
-        fd = os.open(directory, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-
-
 def _write_outputs(
     doc: dict[str, Any], state: _RunState, fmts: list[str], as_json: bool
 ) -> tuple[list[str], str | None]:
@@ -336,7 +326,7 @@ def _write_outputs(
                 target = out / name
                 os.replace(staging / name, target)
                 replaced.append(name)
-            _fsync_dir(out)
+            fsync_directory(out)
             state.stage = WRITTEN  # before a Ctrl-C held back meanwhile is acted on
     except OSError as exc:
         name = target if target is not None else _final_name(exc.filename, staging, out)

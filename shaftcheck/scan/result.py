@@ -153,8 +153,9 @@ class ScanResult:
         for j in range(J):
             if j not in dynamic_joints:
                 for b in range(B):
-                    r.beta_max[:, :, b, :, j] = plan.beta_values(b, J)[j]
-                    r.beta_min[:, :, b, :, j] = plan.beta_values(b, J)[j]
+                    design = plan.beta_values(b, J)[j]
+                    r.beta_max[:, :, b, :, j] = design
+                    r.beta_min[:, :, b, :, j] = design
         return r
 
     # ---- reductions -------------------------------------------------------------------------------
