@@ -24,7 +24,7 @@ from shaftcheck.cli import app
 from shaftcheck.report import ReportError, render, render_html
 from shaftcheck.report.context import SECTIONS, build_context, resolve_date, torque_allowables
 from shaftcheck.report.fmt import knm, num, pct
-from shaftcheck.report.svg import figure_svg
+from shaftcheck.report.svg import draw_svg, figure_svg
 
 EPOCH = {"SOURCE_DATE_EPOCH": "1767225600"}  # 2026-01-01T00:00:00Z
 ANALYSIS = """analysis:
@@ -429,3 +429,77 @@ def test_failed_grid_points_are_listed_with_phase_and_time(doc):
     row = "1 300.0 5 180 0.2544 InclinationRangeError a joint inclination left (0, 45) deg: joint 'UJ2'"
     assert row in text
     assert "2 450.0 3 steady state – ConvergenceError static equilibrium" in text
+
+
+# --------------------------------------------------------------------------------------------------
+# the dossier's SVG renderer: the same drawing as matplotlib's, fewer elements
+
+
+def _apply(transform: str, points: np.ndarray) -> np.ndarray:
+    """``points`` (n x 2) through an SVG transform list of translate, rotate and scale."""
+    m = np.eye(3)
+    for op, args in re.findall(r"(translate|rotate|scale)\(([^)]*)\)", transform):
+        v = [float(x) for x in args.replace(",", " ").split()]
+        if op == "translate":
+            t = np.array([[1, 0, v[0]], [0, 1, v[1] if len(v) > 1 else 0.0], [0, 0, 1]])
+        elif op == "scale":
+            sy = v[1] if len(v) > 1 else v[0]
+            t = np.diag([v[0], sy, 1.0])
+        else:
+            a = np.radians(v[0])
+            t = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
+        m = m @ t
+    p = np.c_[points, np.ones(len(points))] @ m.T
+    return p[:, :2]
+
+
+def test_text_is_one_path_where_matplotlib_puts_its_glyphs():
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(4, 3), dpi=72)
+    texts = [
+        fig.text(0.1, 0.2, "Q_peak = 46.53 kN·m", fontsize=9),
+        fig.text(0.5, 0.6, "β0 = 8°, ▲ max", rotation=35, ha="center", va="center", fontsize=7),
+        fig.text(0.9, 0.9, "propeller speed [rpm]", rotation=90, ha="right", va="top", fontsize=8),
+        fig.text(0.1, 0.8, r"user text with mathtext $\tau_C(\lambda) = \frac{1}{2}$", fontsize=8),
+    ]
+    svg = draw_svg(fig)
+    assert "<use" not in svg and "DejaVuSans" not in svg  # no glyph definitions, no reference to one
+    paths = re.findall(r'<path d="([^"]*)" transform="([^"]*)"', svg)
+    assert len(paths) == len(texts)
+    renderer = FigureCanvasAgg(fig).get_renderer()
+    height = fig.bbox.height
+    for (d, transform), text in zip(paths, texts, strict=True):
+        numbers = np.array([float(x) for x in re.findall(r"-?\d+(?:\.\d+)?", d)]).reshape(-1, 2)
+        outline = _apply(transform, numbers)
+        box = text.get_window_extent(renderer)  # what matplotlib laid out (y up, pt at 72 dpi)
+        x0, y0 = outline.min(axis=0)
+        x1, y1 = outline.max(axis=0)
+        # the glyph outlines lie in the text's box (SVG y is down) and fill most of it
+        assert box.x0 - 0.5 <= x0 and x1 <= box.x1 + 0.5, (text.get_text(), (x0, x1), box)
+        assert height - box.y1 - 0.5 <= y0 and y1 <= height - box.y0 + 0.5, (text.get_text(), (y0, y1), box)
+        assert (x1 - x0) * (y1 - y0) > 0.5 * box.width * box.height
+
+
+def test_markers_are_one_path_only_where_that_cannot_change_a_pixel():
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(3, 2), dpi=72)
+    ax = fig.add_axes((0, 0, 1, 1))
+    ax.set_axis_off()
+    x = np.array([1.0, 2.0, 3.0, 4.0, 5.0])
+    ax.plot(x, x, ls="none", marker="o", ms=4, color="C0")  # face = edge, opaque: one path
+    ax.plot(x, 6 - x, ls="none", marker="o", ms=4, mfc="white", mec="C1")  # white faces over edges: one each
+    ax.plot(x, 0 * x + 3, ls="none", marker="s", ms=4, color="C2", alpha=0.5)  # see-through: one each
+    ax.set_xlim(0, 6)
+    ax.set_ylim(0, 6)
+    svg = draw_svg(fig)
+    merged = [d for d in re.findall(r'<path d="([^"]*)"[^>]*style="[^"]*#1f77b4', svg) if d.count("M") == 5]
+    assert len(merged) == 1
+    # the 5 circles are centred on the data points: x = 0.5 .. 2.5 in, y = 2 in - x (SVG y down)
+    pts = np.array([float(v) for v in re.findall(r"-?\d+(?:\.\d+)?", merged[0])]).reshape(-1, 2)
+    each = pts.reshape(5, -1, 2)
+    centres = (each.min(axis=1) + each.max(axis=1)) / 2
+    assert np.allclose(centres, [[36 * k, 144 - 24 * k] for k in x], atol=1e-3)
+    assert svg.count("<use") == 10  # the white-faced and the see-through markers, as matplotlib draws them
