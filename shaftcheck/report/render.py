@@ -8,11 +8,17 @@ Determinism: the same document (and the same SOURCE_DATE_EPOCH when the input gi
 the same HTML byte for byte: figures are deterministic SVG (:mod:`shaftcheck.report.svg`), every
 mapping is rendered in document order, and no time stamp is written except the dossier date.
 
+The PDF is printed from the HTML with each inline SVG figure handed to WeasyPrint as an SVG image (a
+``data:`` URI of the same SVG text): WeasyPrint then reads the figure with its XML parser instead of
+tokenising it as HTML and styling every element of it as part of the page, which is most of its layout
+time; the drawing is the same.
+
 Writes are atomic (:mod:`shaftcheck.atomic`): an interrupted render leaves no complete-looking file.
 """
 
 from __future__ import annotations
 
+import base64
 import logging
 import os
 import re
@@ -34,6 +40,8 @@ FORMATS = ("pdf", "html")
 OTHER_FORMATS = ("json", "junit")
 FILE_NAMES = {"html": "report.html", "pdf": "report.pdf"}
 TEMPLATE = "dossier.html.j2"
+# a figure of the dossier HTML (templates/partials/macros.html.j2): its inline SVG
+_INLINE_FIGURE = re.compile(r'<div class="svgwrap">(<svg\b.*?</svg>)</div>', re.DOTALL)
 
 
 class ReportError(ValueError):
@@ -104,8 +112,20 @@ def render_html(doc: Mapping[str, Any], environ: Mapping[str, str] | None = None
     return environment().get_template(TEMPLATE).render(**context)
 
 
+def _svg_image(match: re.Match[str]) -> str:
+    data = base64.b64encode(match.group(1).encode("utf-8")).decode("ascii")
+    return f'<div class="svgwrap"><img class="fig" alt="" src="data:image/svg+xml;base64,{data}"></div>'
+
+
+def pdf_source(html: str) -> str:
+    """The dossier HTML as WeasyPrint prints it: every inline SVG figure an ``<img>`` of the same SVG
+    (module docstring; templates/style.css sizes both alike)."""
+    return _INLINE_FIGURE.sub(_svg_image, html)
+
+
 def html_to_pdf(html: str) -> bytes:
     """Print the dossier HTML to PDF bytes with WeasyPrint (the print stylesheet sets A4, header, pages)."""
+    html = pdf_source(html)
     with warnings.catch_warnings():
         # WeasyPrint warns once that a future version will need HarfBuzz-Subset; not the reader's concern
         warnings.simplefilter("ignore", DeprecationWarning)
