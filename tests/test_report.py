@@ -5,7 +5,9 @@ all four rule cases, inclinations 3 and 8 deg, ice start phases every 90 deg, 4 
 the operating range, MCR bollard 696 rpm and MCR 750 rpm; the other speeds of the plan are dropped to keep
 the run short), 3 settling revolutions, serial executor; then the post-analyses and build_results. It is
 rendered once to HTML and PDF (module fixtures) and the tests read those files; a second HTML render goes
-through `shaftcheck report`.
+through `shaftcheck report`. The first render fills a figure cache (module fixture): the tests that render
+the whole document again take its figures from there, and the figure tests compare drawings made in this
+process, in a pool of worker processes and taken from the cache.
 """
 
 from __future__ import annotations
@@ -21,10 +23,11 @@ import pytest
 from typer.testing import CliRunner
 
 from shaftcheck.cli import app
-from shaftcheck.report import ReportError, render, render_html
-from shaftcheck.report.context import SECTIONS, build_context, resolve_date, torque_allowables
+from shaftcheck.report import ReportError, draw, render, render_html
+from shaftcheck.report.context import SECTIONS, DossierBuilder, build_context, resolve_date, torque_allowables
+from shaftcheck.report.draw import FigureDrawer, FigureJob, job_key
 from shaftcheck.report.fmt import knm, num, pct
-from shaftcheck.report.svg import draw_svg, figure_svg
+from shaftcheck.report.svg import draw_svg, figure_svg, prefix_ids
 
 EPOCH = {"SOURCE_DATE_EPOCH": "1767225600"}  # 2026-01-01T00:00:00Z
 ANALYSIS = """analysis:
@@ -64,9 +67,28 @@ def doc(examples: Path) -> dict[str, Any]:
 
 
 @pytest.fixture(scope="module")
-def rendered(doc: dict[str, Any], tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+def figure_cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Figure cache directory, filled by the first render (``rendered``)."""
+    return tmp_path_factory.mktemp("figure-cache")
+
+
+@pytest.fixture(scope="module")
+def first_drawer(figure_cache: Path) -> FigureDrawer:
+    """Draws the figures of the first render: two worker processes (whatever os.cpu_count() is)."""
+    return FigureDrawer(figure_cache, workers=2)
+
+
+@pytest.fixture(scope="module")
+def rendered(
+    doc: dict[str, Any], first_drawer: FigureDrawer, tmp_path_factory: pytest.TempPathFactory
+) -> dict[str, Path]:
     out = tmp_path_factory.mktemp("dossier")
-    return render(doc, out, ("pdf", "html"), environ=EPOCH)
+    return render(doc, out, ("pdf", "html"), environ=EPOCH, drawer=first_drawer)
+
+
+def cached(figure_cache: Path) -> FigureDrawer:
+    """A drawer taking the figures of ``doc`` from the cache the first render filled (one process)."""
+    return FigureDrawer(figure_cache, workers=1)
 
 
 @pytest.fixture(scope="module")
@@ -219,7 +241,7 @@ def test_user_text_is_escaped(doc):
     assert "&lt;b&gt;motor shaft&lt;/b&gt;" in out
 
 
-def test_absent_data_omits_sections_with_a_reason(doc):
+def test_absent_data_omits_sections_with_a_reason(doc, figure_cache):
     out = render_html(light(doc), EPOCH)
     text = _text(out)
     for sid in ("campbell", "excitation", "sweeps", "phase", "histories", "bands", "modes"):
@@ -237,7 +259,7 @@ def test_absent_data_omits_sections_with_a_reason(doc):
     for h in d["post"]["histories"]:
         h["beta_deg"] = {}
     d["post"]["convergence"]["coupling"] = []
-    ctx = build_context(d, EPOCH)
+    ctx = build_context(d, EPOCH, cached(figure_cache))
     sweeps = next(s for s in ctx["sections"] if s.id == "sweeps")
     assert (
         sweeps.data["joint_figures"] == []
@@ -394,7 +416,7 @@ def test_cli_report_malformed_content_exits_2(doc, tmp_path):
     assert r.exit_code == 2 and "malformed" in output and "Traceback" not in output
 
 
-def test_failed_grid_points_are_listed_with_phase_and_time(doc):
+def test_failed_grid_points_are_listed_with_phase_and_time(doc, figure_cache):
     # docs/reliability.md: a failed grid point is a row of the solver section's failure table, with the
     # ice start phase ("steady state" when it failed before the ice) and the time it happened
     d = copy.deepcopy(doc)
@@ -424,11 +446,115 @@ def test_failed_grid_points_are_listed_with_phase_and_time(doc):
     ]
     import html as html_lib
 
-    text = html_lib.unescape(_text(render_html(d, EPOCH)))
+    text = html_lib.unescape(_text(render_html(d, EPOCH, cached(figure_cache))))
     assert "Grid points that failed" in text
     row = "1 300.0 5 180 0.2544 InclinationRangeError a joint inclination left (0, 45) deg: joint 'UJ2'"
     assert row in text
     assert "2 450.0 3 steady state – ConvergenceError static equilibrium" in text
+
+
+# --------------------------------------------------------------------------------------------------
+# figures: drawn in this process, in a pool, from the cache
+
+
+def _jobs(doc: dict[str, Any]) -> list[Any]:
+    """The figures of ``doc`` in reading order (Fig items, not drawn)."""
+    builder = DossierBuilder(doc, EPOCH)
+    builder.build(draw=False)
+    return builder.n.figures
+
+
+def _inline_svgs(html: str) -> dict[str, str]:
+    return dict(
+        re.findall(
+            r'<figure class="figure" id="(fig\d+)">\s*<div class="svgwrap">(<svg\b.*?</svg>)', html, re.S
+        )
+    )
+
+
+def test_figures_drawn_in_this_process_are_those_the_pool_drew(doc, html, first_drawer):
+    # the dossier's figures were drawn by two worker processes (first render, into the figure cache); one
+    # figure of every figure function (the dossier has 10) drawn again here, serially, gives the same SVG
+    # byte for byte
+    assert first_drawer.stats["workers"] == 2 and first_drawer.stats["drawn"] == 21
+    first = {}
+    for f in _jobs(doc):
+        first.setdefault(f.job.function, f)
+    figs = list(first.values())
+    assert len(figs) == 10
+    serial = FigureDrawer(None, workers=1)
+    svgs = serial.draw([f.job for f in figs])
+    assert serial.stats["drawn"] == 10 and serial.stats["workers"] == 0
+    inline = _inline_svgs(html)
+    assert [prefix_ids(svg, f.key) for svg, f in zip(svgs, figs, strict=True)] == [
+        inline[f.key] for f in figs
+    ]
+
+
+def test_cached_render_redraws_nothing_and_gives_the_same_html(doc, html, figure_cache, monkeypatch):
+    def no_drawing(job):
+        raise AssertionError(f"{job.function} drawn although it is in the cache")
+
+    monkeypatch.setattr(draw, "draw_job", no_drawing)
+    drawer = FigureDrawer(figure_cache, workers=2)
+    assert render_html(doc, EPOCH, drawer) == html
+    assert drawer.stats == {"figures": 21, "hits": 21, "drawn": 0, "workers": 0, "cache_errors": 0}
+
+
+def _m68_job(doc: dict[str, Any]) -> FigureJob:
+    return next(
+        f.job for f in _jobs(light(doc) | {"checks": doc["checks"]}) if f.job.function == "m68_figure"
+    )
+
+
+def test_changed_input_or_figure_code_misses_the_cache(doc, tmp_path, monkeypatch):
+    job = _m68_job(doc)
+    drawer = FigureDrawer(tmp_path, workers=1)
+    (svg,) = drawer.draw([job])
+    assert drawer.draw([job]) == [svg] and drawer.stats["drawn"] == 1 and drawer.stats["hits"] == 1
+    # any changed number of the input is another figure: drawn (the cached one is not taken)
+    per = copy.deepcopy(job.args[0])
+    per[0]["tau"] = float(np.nextafter(per[0]["tau"], np.inf))
+    nudged = FigureJob(job.function, (per, *job.args[1:]))
+    assert job_key(nudged) != job_key(job)
+    drawer.draw([nudged])
+    assert drawer.stats["drawn"] == 2
+    per[0]["tau"] *= 3.0
+    (changed,) = drawer.draw([FigureJob(job.function, (per, *job.args[1:]))])
+    assert drawer.stats["drawn"] == 3 and changed != svg
+    # and so is the same input drawn by other figure code (FIGURE_CODE_VERSION, or an edited source file)
+    key = job_key(job)
+    monkeypatch.setattr(draw, "FIGURE_CODE_VERSION", draw.FIGURE_CODE_VERSION + "+test")
+    draw.code_version.cache_clear()
+    try:
+        assert job_key(job) != key
+    finally:
+        monkeypatch.undo()
+        draw.code_version.cache_clear()
+    assert job_key(job) == key
+
+
+def test_damaged_cache_entry_is_drawn_again(doc, tmp_path):
+    job = _m68_job(doc)
+    (svg,) = FigureDrawer(tmp_path, workers=1).draw([job])
+    (entry,) = (tmp_path / draw.CACHE_SUBDIR).rglob("*.svg")
+    assert entry.name == f"{job_key(job)}.svg"
+    entry.write_text(
+        entry.read_text(encoding="utf-8").replace("<path", "<path class='x'", 1), encoding="utf-8"
+    )
+    again = FigureDrawer(tmp_path, workers=1)
+    assert again.draw([job]) == [svg]
+    assert again.stats["cache_errors"] == 1 and again.stats["drawn"] == 1
+    third = FigureDrawer(tmp_path, workers=1)
+    assert third.draw([job]) == [svg] and third.stats["hits"] == 1  # rewritten whole
+
+
+def test_unusable_cache_directory_is_drawn_around(doc, tmp_path):
+    blocked = tmp_path / "not-a-directory"
+    blocked.write_text("", encoding="utf-8")
+    drawer = FigureDrawer(blocked, workers=1)
+    assert render_html(light(doc), EPOCH, drawer) == render_html(light(doc), EPOCH, FigureDrawer(None, 1))
+    assert drawer.stats["drawn"] == 1 and drawer.stats["cache_errors"] == 2  # cannot read, cannot write
 
 
 # --------------------------------------------------------------------------------------------------

@@ -19,9 +19,9 @@ from typing import Any
 
 from markupsafe import Markup
 
-from shaftcheck.report import figures as figs
+from shaftcheck.report.draw import FigureDrawer, FigureJob
 from shaftcheck.report.fmt import deg, fixed, knm, num, pct, sci
-from shaftcheck.report.svg import figure_svg
+from shaftcheck.report.svg import prefix_ids
 
 RPM = 60.0 / (2.0 * math.pi)  # rad/s -> rpm
 SHORT_TABLE_ROWS = 8
@@ -43,13 +43,17 @@ RULE_SOURCE = {
 
 @dataclass
 class Fig:
-    """A numbered figure: inline SVG, a short title (list of figures) and the caption that follows it."""
+    """A numbered figure: inline SVG, a short title (list of figures) and the caption that follows it.
+
+    ``job`` says what to draw (:mod:`shaftcheck.report.draw`); ``svg`` is filled in when the figures of
+    the whole dossier have been drawn (:meth:`Numbering.draw`)."""
 
     number: int
     key: str
     title: str
     caption: str
-    svg: Markup
+    job: FigureJob
+    svg: Markup = field(default_factory=Markup)
 
 
 @dataclass
@@ -83,14 +87,17 @@ class Numbering:
         self.figures: list[Fig] = []
         self.tables: list[Table] = []
 
-    def figure(self, fig: Any, title: str, caption: str = "") -> Fig:
+    def figure(self, job: FigureJob, title: str, caption: str = "") -> Fig:
         n = len(self.figures) + 1
-        key = f"fig{n}"
-        # generated SVG: user text is drawn as glyph paths, matplotlib's escaped comments are removed
-        svg = Markup(figure_svg(fig, key))
-        item = Fig(number=n, key=key, title=title, caption=caption, svg=svg)
+        item = Fig(number=n, key=f"fig{n}", title=title, caption=caption, job=job)
         self.figures.append(item)
         return item
+
+    def draw(self, drawer: FigureDrawer) -> None:
+        """Draw every figure (through ``drawer``) and give each its SVG, ids prefixed by its key."""
+        for item, svg in zip(self.figures, drawer.draw([f.job for f in self.figures]), strict=True):
+            # generated SVG: user text is drawn as glyph outlines, matplotlib writes no comment
+            item.svg = Markup(prefix_ids(svg, item.key))
 
     def table(
         self,
@@ -112,6 +119,11 @@ class Numbering:
 
 # --------------------------------------------------------------------------------------------------
 # small helpers
+
+
+def job(function: str, *args: Any, **kwargs: Any) -> FigureJob:
+    """The figure ``figures.<function>(*args, **kwargs)``, drawn with the others (:meth:`Numbering.draw`)."""
+    return FigureJob(function, args, kwargs)
 
 
 def _g(d: Any, *keys: Any, default: Any = None) -> Any:
@@ -348,18 +360,15 @@ class DossierBuilder:
         self.sections.append(s)
         return s
 
-    def build(self) -> dict[str, Any]:
-        import matplotlib
-        import matplotlib.style
-
-        from shaftcheck.report.svg import SVG_RC
-
+    def build(self, drawer: FigureDrawer | None = None, draw: bool = True) -> dict[str, Any]:
+        """The template context. ``drawer`` draws the figures (default :class:`FigureDrawer`: a pool of
+        ``os.cpu_count()`` processes, no cache); ``draw=False`` leaves them undrawn (``Fig.svg`` empty,
+        ``self.n.draw(drawer)`` draws them)."""
         cover = self.cover()
-        # matplotlib's defaults plus the dossier's settings, whatever the user's matplotlibrc says:
-        # text properties are fixed when an artist is created, so the figures are built inside
-        with matplotlib.style.context("default"), matplotlib.rc_context(SVG_RC):
-            for sid, _ in SECTIONS:
-                getattr(self, f"{sid}_section")()
+        for sid, _ in SECTIONS:
+            getattr(self, f"{sid}_section")()
+        if draw:
+            self.n.draw(drawer if drawer is not None else FigureDrawer())
         return {
             "cover": cover,
             "sections": self.sections,
@@ -469,7 +478,7 @@ class DossierBuilder:
         joints = list(_g(m, "joints", default=[]))
         t_next = len(self.n.tables) + 1
         fig = self.n.figure(
-            figs.line_schematic(m),
+            job("line_schematic", m),
             "Line schematic",
             "Prime mover (orange) to propeller (blue). Blocks: lumped inertias, numbered as in Table "
             f"{t_next}, height ∝ J^¼; zigzags: torsional springs k1…k{len(springs)} of Table {t_next + 1} "
@@ -698,15 +707,6 @@ class DossierBuilder:
                 diff = max(
                     diff, float(abs(r.body_amplitudes[:, cols] - first.body_amplitudes[:, cols]).max())
                 )
-        fig_obj = first.plot_modes()
-        w, h = fig_obj.get_size_inches()
-        if h > 6.2:  # below the frequency table on one A4 page: the panels share the height
-            fig_obj.set_size_inches(w, 6.2)
-        if len(fig_obj.axes) > 1:  # one y label for the stacked panels (the per-panel ones would overlap)
-            label = fig_obj.axes[0].get_ylabel()
-            for ax in fig_obj.axes:
-                ax.set_ylabel("")
-            fig_obj.supylabel(label, fontsize=8)
         b0 = betas[0]
         caption = "Angles of the bodies referred to the prime-mover shaft, largest = 1 per mode"
         if b0 is not None:
@@ -716,7 +716,7 @@ class DossierBuilder:
                 ". At the other inclinations the normalised amplitudes differ from these by at most "
                 f"{num(diff, 2)}"
             )
-        fig = self.n.figure(fig_obj, "Mode shapes", caption + ".")
+        fig = self.n.figure(job("modes_figure", modes[0]), "Mode shapes", caption + ".")
         self.section("modes", None, table=table, figure=fig)
 
     # ---- campbell ---------------------------------------------------------------------------------
@@ -731,7 +731,7 @@ class DossierBuilder:
             return
         cb = CampbellResult.from_dict(data)
         fig = self.n.figure(
-            cb.plot(),
+            job("campbell_figure", data),
             "Campbell diagram",
             "Natural frequencies of the linearised "
             f"line{' at the design inclinations' if self.has_joints else ''} against propeller speed; "
@@ -941,7 +941,8 @@ class DossierBuilder:
             spec = _g(cv, "order_spectrum", default={})
             items.append(
                 self.n.figure(
-                    figs.excitation_figure(
+                    job(
+                        "excitation_figure",
                         cv.get("angle_deg", []),
                         cv.get("torque", []),
                         spec.get("orders", []),
@@ -1034,7 +1035,7 @@ class DossierBuilder:
                 )
             items.append(
                 self.n.figure(
-                    figs.speed_sweep_figure(self.rpm, self.cases, self.betas, panels, name, kinds, labels),
+                    job("speed_sweep_figure", self.rpm, self.cases, self.betas, panels, name, kinds, labels),
                     f"Speed sweep of {name}",
                     "Largest |torque| (top) and largest torque amplitude (bottom) over the ice sequence, "
                     "each the maximum "
@@ -1045,7 +1046,8 @@ class DossierBuilder:
         for j in self.joints_scan():
             joint_figs.append(
                 self.n.figure(
-                    figs.inclination_envelope_figure(
+                    job(
+                        "inclination_envelope_figure",
                         self.rpm,
                         self.cases,
                         self.betas,
@@ -1072,7 +1074,8 @@ class DossierBuilder:
         pmin = _g(self.scan, "prop_speed_min_rpm")
         if pmin:
             speed_fig = self.n.figure(
-                figs.speed_sweep_figure(
+                job(
+                    "speed_sweep_figure",
                     self.rpm,
                     self.cases,
                     self.betas,
@@ -1116,7 +1119,8 @@ class DossierBuilder:
             name = s.get("name", "")
             items.append(
                 self.n.figure(
-                    figs.dangerous_phase_figure(
+                    job(
+                        "dangerous_phase_figure",
                         phases,
                         self.cases,
                         self.betas,
@@ -1165,7 +1169,7 @@ class DossierBuilder:
             beta_note = "; bottom: inclination β of every moving joint" if h.get("beta_deg") else ""
             items.append(
                 self.n.figure(
-                    figs.time_history_figure(h, comps),
+                    job("time_history_figure", h, comps),
                     f"Worst case of {', '.join(comps)}",
                     f"At {self.where(h)}. Top: torque of every spring (bold: the component(s) whose largest "
                     "|torque| this is), the ice torque (drawn negative: it loads the propeller) and the "
@@ -1226,7 +1230,7 @@ class DossierBuilder:
                 if self.has_joints
                 else "the line has no Cardan joint, so there is no inclination to plot them against."
             )
-        fig = self.n.figure(figs.band_amplitude_figure(bands, labels), title, caption)
+        fig = self.n.figure(job("band_amplitude_figure", bands, labels), title, caption)
         self.section("bands", None, table=table, figure=fig, labels=labels, several=several)
 
     # ---- checks -------------------------------------------------------------------------------------
@@ -1279,7 +1283,7 @@ class DossierBuilder:
             per = det.get("per_speed")
             if per:
                 fig = self.n.figure(
-                    figs.m68_figure(per, c.get("component", "")),
+                    job("m68_figure", per, c.get("component", "")),
                     f"Torsional vibration stress of {c.get('component', '')}",
                     "Steady vibratory shear stress before the ice (largest over the inclinations) against "
                     "the UR M68 limit τ_C(λ) for continuous operation, λ = n / n_MCR, at every scanned "
@@ -1516,6 +1520,9 @@ class DossierBuilder:
         )
 
 
-def build_context(doc: Mapping[str, Any], environ: Mapping[str, str] | None = None) -> dict[str, Any]:
-    """The template context of a results document (see :class:`DossierBuilder`)."""
-    return DossierBuilder(doc, environ).build()
+def build_context(
+    doc: Mapping[str, Any], environ: Mapping[str, str] | None = None, drawer: FigureDrawer | None = None
+) -> dict[str, Any]:
+    """The template context of a results document (see :class:`DossierBuilder`); ``drawer`` draws the
+    figures (default: a process pool of ``os.cpu_count()`` workers, no figure cache)."""
+    return DossierBuilder(doc, environ).build(drawer)

@@ -675,3 +675,34 @@ def m68_figure(per_speed: Sequence[Mapping[str, Any]], component: str) -> Figure
     ax.set_ylim(bottom=0.0)
     _finish(ax)
     return fig
+
+
+# --------------------------------------------------------------------------------------------------
+# figures drawn by the result objects of the model (from their dictionaries in the document)
+
+
+def modes_figure(mode: Mapping[str, Any]) -> Figure:
+    """Mode shapes of one modal analysis of the document (``modes[k]``, ``ModalResult.to_dict``).
+
+    ``ModalResult.plot_modes``, at most 6.2 in high (below the frequency table on one A4 page: the
+    panels share the height), with one y label for the stacked panels (the per-panel ones would overlap).
+    """
+    from shaftcheck.model.modes import ModalResult
+
+    fig = ModalResult.from_dict(dict(mode)).plot_modes()
+    w, h = fig.get_size_inches()
+    if h > 6.2:
+        fig.set_size_inches(w, 6.2)
+    if len(fig.axes) > 1:
+        label = fig.axes[0].get_ylabel()
+        for ax in fig.axes:
+            ax.set_ylabel("")
+        fig.supylabel(label, fontsize=8)
+    return fig
+
+
+def campbell_figure(data: Mapping[str, Any]) -> Figure:
+    """Campbell diagram of the document (``campbell``): ``CampbellResult.plot``."""
+    from shaftcheck.model.campbell import CampbellResult
+
+    return CampbellResult.from_dict(dict(data)).plot()

@@ -6,12 +6,15 @@ The report stage reads results only; it never runs an analysis (DESIGN §2).
 
 Determinism: the same document (and the same SOURCE_DATE_EPOCH when the input gives no date) gives
 the same HTML byte for byte: figures are deterministic SVG (:mod:`shaftcheck.report.svg`), every
-mapping is rendered in document order, and no time stamp is written except the dossier date.
+mapping is rendered in document order, and no time stamp is written except the dossier date. That holds
+however the figures are drawn: in this process, in a pool of worker processes, or taken from the figure
+cache (:mod:`shaftcheck.report.draw`).
 
-The PDF is printed from the HTML with each inline SVG figure handed to WeasyPrint as an SVG image (a
-``data:`` URI of the same SVG text): WeasyPrint then reads the figure with its XML parser instead of
-tokenising it as HTML and styling every element of it as part of the page, which is most of its layout
-time; the drawing is the same.
+Speed: the figures are drawn once, for both formats, in parallel, and with a cache directory only the
+figures whose input or code changed are drawn at all. The PDF is printed from the HTML with each inline
+SVG figure handed to WeasyPrint as an SVG image (a ``data:`` URI of the same SVG text): WeasyPrint then
+reads the figure with its XML parser instead of tokenising it as HTML and styling every element of it
+as part of the page, which is most of its layout time; the drawing is the same.
 
 Writes are atomic (:mod:`shaftcheck.atomic`): an interrupted render leaves no complete-looking file.
 """
@@ -31,6 +34,7 @@ import jinja2
 
 from shaftcheck.atomic import write_bytes, write_text
 from shaftcheck.report.context import build_context
+from shaftcheck.report.draw import FigureDrawer
 from shaftcheck.report.fmt import FILTERS, num
 from shaftcheck.resources import templates_dir
 
@@ -99,16 +103,19 @@ def environment() -> jinja2.Environment:
     return env
 
 
-def render_html(doc: Mapping[str, Any], environ: Mapping[str, str] | None = None) -> str:
+def render_html(
+    doc: Mapping[str, Any], environ: Mapping[str, str] | None = None, drawer: FigureDrawer | None = None
+) -> str:
     """The dossier as one self-contained HTML document (str).
 
     Parameters
     ----------
     doc : results document (docs/results-contract.md), e.g. ``json.load(open("results.json"))``
     environ : environment for SOURCE_DATE_EPOCH (default: ``os.environ``)
+    drawer : draws the figures (default: a pool of ``os.cpu_count()`` processes, no figure cache)
     """
     check_document(doc)
-    context = build_context(doc, environ)
+    context = build_context(doc, environ, drawer)
     return environment().get_template(TEMPLATE).render(**context)
 
 
@@ -156,6 +163,10 @@ def render(
     out_dir: str | os.PathLike[str],
     formats: Iterable[str] | str = FORMATS,
     environ: Mapping[str, str] | None = None,
+    *,
+    cache_dir: str | os.PathLike[str] | None = None,
+    workers: int | None = None,
+    drawer: FigureDrawer | None = None,
 ) -> dict[str, Path]:
     """Write the dossier of a results document into ``out_dir``.
 
@@ -166,6 +177,14 @@ def render(
     formats : 'pdf' and/or 'html' (a comma-separated string is accepted; 'json' and 'junit', which
         ``shaftcheck run`` writes itself, are ignored)
     environ : environment for SOURCE_DATE_EPOCH (default: ``os.environ``)
+    cache_dir : directory of the figure cache (figures kept in ``cache_dir/figures``; ``shaftcheck run``
+        gives its result cache directory); None: every figure is drawn
+    workers : largest number of processes drawing figures (default ``os.cpu_count()``; 1: this process)
+    drawer : a :class:`~shaftcheck.report.draw.FigureDrawer` to use instead of ``cache_dir`` and
+        ``workers`` (its ``stats`` then say how many figures were drawn and how many came from the cache)
+
+    The figures are drawn once for both formats. The HTML is the same byte for byte with or without
+    the cache and whatever the number of workers.
 
     Returns
     -------
@@ -181,7 +200,9 @@ def render(
     written: dict[str, Path] = {}
     if not wanted:
         return written
-    html = render_html(doc, environ)
+    if drawer is None:
+        drawer = FigureDrawer(cache_dir, workers)
+    html = render_html(doc, environ, drawer)
     if "html" in wanted:
         path = out / FILE_NAMES["html"]
         write_text(path, html)
