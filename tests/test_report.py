@@ -362,13 +362,12 @@ def test_svg_is_deterministic_and_prefixed():
 # command line
 
 
-def test_second_render_through_the_cli_gives_identical_html(doc, html, tmp_path):
+def test_second_render_through_the_cli_gives_identical_html(doc, html, figure_cache, tmp_path):
     res = tmp_path / "results.json"
     res.write_text(json.dumps(doc), encoding="utf-8")
     out = tmp_path / "again"
-    r = CliRunner().invoke(
-        app, ["report", str(res), "--out", str(out), "--format", "html", "--json"], env=EPOCH
-    )
+    args = ["report", str(res), "--out", str(out), "--format", "html", "--json"]
+    r = CliRunner().invoke(app, [*args, "--cache-dir", str(figure_cache)], env=EPOCH)
     assert r.exit_code == 0, r.output
     info = json.loads(r.stdout)
     assert info["ok"] is True and info["files"] == {"html": str(out / "report.html")}
@@ -499,6 +498,45 @@ def test_cached_render_redraws_nothing_and_gives_the_same_html(doc, html, figure
     drawer = FigureDrawer(figure_cache, workers=2)
     assert render_html(doc, EPOCH, drawer) == html
     assert drawer.stats == {"figures": 21, "hits": 21, "drawn": 0, "workers": 0, "cache_errors": 0}
+
+
+def test_report_cli_takes_figures_from_the_cache_next_to_the_results(
+    doc, html, figure_cache, tmp_path, monkeypatch
+):
+    # `shaftcheck run` keeps its result cache in OUT/.cache; `shaftcheck report OUT/results.json` finds the
+    # figures there (the run drew them into it), --no-cache draws them all
+    import shutil
+
+    shutil.copytree(figure_cache, tmp_path / ".cache")
+    res = tmp_path / "results.json"
+    res.write_text(json.dumps(doc), encoding="utf-8")
+    drawn = []
+    real = draw.draw_job
+    monkeypatch.setattr(draw, "draw_job", lambda job: drawn.append(job.function) or real(job))
+    r = CliRunner().invoke(app, ["report", str(res), "--format", "html"], env=EPOCH)
+    assert r.exit_code == 0, r.output
+    assert drawn == [] and (tmp_path / "report.html").read_text(encoding="utf-8") == html
+    light_res = tmp_path / "light.json"
+    light_res.write_text(json.dumps(light(doc)), encoding="utf-8")  # one figure: drawn in this process
+    r = CliRunner().invoke(app, ["report", str(light_res), "--format", "html", "--no-cache"], env=EPOCH)
+    assert r.exit_code == 0, r.output
+    assert drawn == ["line_schematic"]
+
+
+def test_run_hands_its_result_cache_to_the_renderer(tmp_path, monkeypatch):
+    import shaftcheck.report as report
+    from shaftcheck.cli import run_cmds
+
+    calls = []
+
+    def fake_render(doc, out_dir, formats, environ=None, *, cache_dir=None):
+        calls.append(cache_dir)
+        return {"html": out_dir / "report.html"}
+
+    monkeypatch.setattr(report, "render", fake_render)
+    run_cmds._render_dossier({"verdict": {}}, tmp_path, ["html"], tmp_path / ".cache")
+    run_cmds._render_dossier({"verdict": {}}, tmp_path, ["html"], None)  # --no-cache
+    assert calls == [tmp_path / ".cache", None]
 
 
 def _m68_job(doc: dict[str, Any]) -> FigureJob:

@@ -40,12 +40,21 @@ def report_command(
         typer.Option("--out", help="output directory (default: the directory of RESULTS)"),
     ] = None,
     formats: Annotated[str, typer.Option("--format", help="comma-separated: pdf, html")] = "pdf,html",
+    cache_dir: Annotated[
+        Path | None,
+        typer.Option(
+            "--cache-dir",
+            help="figure cache directory (default: the .cache directory next to RESULTS, if there is one)",
+        ),
+    ] = None,
+    no_cache: Annotated[bool, typer.Option("--no-cache", help="draw every figure, use no cache")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")] = False,
 ) -> None:
     """Re-render the dossier from saved results (no analysis is run).
 
     Writes report.pdf and/or report.html into --out. Exit 0 when written; 2 when RESULTS is missing,
-    not JSON or not a shaftcheck results document, or a format is unknown.
+    not JSON or not a shaftcheck results document, or a format is unknown. Figures unchanged since
+    they were drawn into the figure cache (the result cache of 'shaftcheck run') are not drawn again.
     """
     from shaftcheck.report import ReportError, render
     from shaftcheck.verdict import ResultsError, load_results
@@ -56,8 +65,11 @@ def report_command(
     except ResultsError as exc:
         fail(str(exc), Exit.BAD_INPUT, as_json)
     target = out if out is not None else results.resolve().parent
+    cache = cache_dir if cache_dir is not None else results.resolve().parent / ".cache"
+    if no_cache or (cache_dir is None and not cache.is_dir()):
+        cache = None
     try:
-        written = render(doc, target, wanted)
+        written = render(doc, target, wanted, cache_dir=cache)
     except ReportError as exc:
         fail(f"{results}: {exc}", Exit.BAD_INPUT, as_json)
     except (KeyError, TypeError, ValueError, IndexError, AttributeError) as exc:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import errno
+import inspect
 import math
 import os
 import shutil
@@ -160,8 +161,11 @@ def _json_summary(
     }
 
 
-def _render_dossier(doc: dict[str, Any], out: Path, formats: list[str]) -> tuple[list[str], str | None]:
-    """Render the dossier with ``shaftcheck.report.render`` if this version has it.
+def _render_dossier(
+    doc: dict[str, Any], out: Path, formats: list[str], cache: Path | None = None
+) -> tuple[list[str], str | None]:
+    """Render the dossier with ``shaftcheck.report.render`` if this version has it (figures drawn
+    through the figure cache in ``cache``, the run's result cache directory, when there is one).
 
     A renderer failure is a note (the verdict stands), except a failure to write a file into ``out``
     (an OSError naming a file there, or a full disk: the caller reports it, exit 3) and Ctrl-C,
@@ -177,7 +181,7 @@ def _render_dossier(doc: dict[str, Any], out: Path, formats: list[str]) -> tuple
     if render is None:
         return [], "dossier not rendered: this shaftcheck has no report renderer (shaftcheck.report.render)"
     try:
-        written = render(doc, out, wanted)
+        written = render(doc, out, wanted, **_cache_argument(render, cache))
     except Exception as exc:  # the verdict stands; the dossier failure is reported
         if _carries_interrupt(exc) or (isinstance(exc, OSError) and _is_write_failure(exc, out)):
             raise
@@ -187,6 +191,15 @@ def _render_dossier(doc: dict[str, Any], out: Path, formats: list[str]) -> tuple
     if isinstance(written, list | tuple):
         return [str(w) for w in written], None
     return [str(out / f"report.{f}") for f in wanted], None
+
+
+def _cache_argument(render: Any, cache: Path | None) -> dict[str, Any]:
+    """``{"cache_dir": cache}`` for a renderer that keeps a figure cache, else nothing."""
+    try:
+        accepts = "cache_dir" in inspect.signature(render).parameters
+    except (TypeError, ValueError):
+        accepts = False
+    return {"cache_dir": cache} if cache is not None and accepts else {}
 
 
 # an OSError that names no file is a failure to store data when it has one of these codes
@@ -314,7 +327,7 @@ def _write_outputs(
             write_junit(doc, staging / "junit.xml")
             names.insert(0, "junit.xml")
         target = None  # the dossier: the error names its file
-        dossier, note = _render_dossier(doc, staging, fmts)
+        dossier, note = _render_dossier(doc, staging, fmts, cache)
         kept_elsewhere = []
         for w in dossier:
             if Path(w).parent == staging:
