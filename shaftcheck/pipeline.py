@@ -254,7 +254,7 @@ def make_plan(spec: Spec, line: ShaftLine, quick: bool = False) -> ScanPlan:
     settings = {
         "coupling": a.coupling,
         "coupling_tol": a.coupling_tol if not quick else max(a.coupling_tol, 1e-6),
-        "tol_q": 1e-9,
+        "tol_q": 1e-15,
         "tol_r": 1e-7,
         "torque_scale": torque_scale,
         "max_newton": 25,

@@ -1,7 +1,8 @@
 """Python face of the solver: settings, the periodic steady state, phase snapshots, the ice batch.
 
 Everything here works on :class:`SystemArrays` plus plain numbers; failures become typed errors that
-name the time and step (the caller adds case, speed, phase and beta0 through ``PointInfo``).
+name the time and step (the caller adds case, speed, phase and beta0 through ``PointInfo``). The
+compiled kernels (march.py, newton.py, residual.py, linalg.py) take the named records of records.py.
 """
 
 from __future__ import annotations
@@ -18,8 +19,10 @@ from shaftcheck.errors import (
     PointInfo,
     StallError,
 )
-from shaftcheck.solver import newmark as nm
-from shaftcheck.solver.dynamics import assemble, body_speeds
+from shaftcheck.model import joints as _joints
+from shaftcheck.solver import march as mk
+from shaftcheck.solver import records as rc
+from shaftcheck.solver.residual import residual
 from shaftcheck.solver.system import (
     CONTROL_FIXED_SPEED,
     L_CONTROL,
@@ -30,34 +33,65 @@ from shaftcheck.solver.system import (
     SystemArrays,
 )
 
-SOLVER_VERSION = "1"
+# bump when results of an unchanged input may change (cache key)
+SOLVER_VERSION = "2"
 
-# positions in the tuple returned by newmark.integrate (see its docstring)
-R_SNAP_Q = 25  # bump when results of an unchanged input may change (cache key)
+# lanes advanced in lockstep per batch: a multiple of 16 (the vector loops run 4 doubles x 4 unrolled)
+LANES = 32
+
+BETA_MAX = rc.BETA_MAX
 
 
 @dataclass(frozen=True)
 class SolverSettings:
-    """Numerical settings. ``tol_r`` is relative to ``torque_scale`` [N*m]."""
+    """Numerical settings. ``tol_r`` is relative to ``torque_scale`` [N*m] (static equilibrium).
+
+    ``tol_q`` [rad] bounds the estimated error of every accepted step (newton.py); ``extrema``
+    'hermite' takes the extrema between the steps from the step's cubic Hermite interpolant, 'steps'
+    at the steps only (the first kernel's definition). ``refresh_every`` steps between periodic
+    refreshes of the iteration matrix; ``rho_refresh`` the contraction above which a lane gets a new
+    one at the next step."""
 
     dt: float
     coupling: str = "staggered"  # or 'monolithic'
     coupling_tol: float = 1e-9
-    tol_q: float = 1e-10  # rad, Newton increment
-    tol_r: float = 1e-8  # relative residual
+    tol_q: float = 1e-15  # rad
+    tol_r: float = 1e-8  # relative residual of the static equilibrium
     torque_scale: float = 1e4  # N*m
     max_newton: int = 25
     max_coupling: int = 50
     settle_revolutions: float = 20.0
     tail_revolutions: float = 1.0
     min_prop_speed: float = 0.0  # rad/s; at or below it the propeller counts as stalled
+    extrema: str = "hermite"  # or 'steps'
+    refresh_every: int = 0
+    rho_refresh: float = 1e-3
+    min_iter: int = 1
 
     def coupling_code(self) -> int:
         if self.coupling == "monolithic":
-            return nm.COUPLING_MONOLITHIC
+            return rc.COUPLING_MONOLITHIC
         if self.coupling == "staggered":
-            return nm.COUPLING_STAGGERED
+            return rc.COUPLING_STAGGERED
         raise ValueError(f"unknown coupling scheme {self.coupling!r}")
+
+    def record(self, dt: float | None = None) -> rc.Settings:
+        """The kernels' settings record (``dt`` overrides the step)."""
+        code = self.coupling_code()
+        if self.extrema not in ("hermite", "steps"):
+            raise ValueError(f"unknown extrema definition {self.extrema!r} (hermite, steps)")
+        return rc.Settings(
+            dt=float(self.dt if dt is None else dt),
+            coupling=code,
+            coupling_tol=float(self.coupling_tol),
+            tol_q=float(self.tol_q),
+            max_iter=int(self.max_coupling if code == rc.COUPLING_STAGGERED else self.max_newton),
+            min_prop_speed=float(self.min_prop_speed),
+            hermite=self.extrema == "hermite",
+            refresh_every=int(self.refresh_every),
+            rho_refresh=float(self.rho_refresh),
+            min_iter=int(self.min_iter),
+        )
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -95,8 +129,8 @@ class SteadyState:
     vib_min: np.ndarray
     periodicity: float  # max spring-torque change between the last two revolutions / torque scale
     steps: int
-    newton_iterations: int
-    coupling_iterations: int
+    newton_iterations: int  # residual evaluations
+    coupling_iterations: int  # the most iterations in one step
 
 
 @dataclass
@@ -112,16 +146,25 @@ class BatchResult:
     prop_speed_min: np.ndarray
     motor_speed_min: np.ndarray
     motor_torque_max: np.ndarray
-    newton_iterations: np.ndarray
-    coupling_max: np.ndarray
+    newton_iterations: np.ndarray  # residual evaluations per phase
+    coupling_max: np.ndarray  # the most iterations in one step, per phase
     steps: np.ndarray
     stalled: np.ndarray  # bool per phase: the propeller reached standstill during the sequence
     stall_time: np.ndarray  # s after the first impact (0 where not stalled)
+    # lockstep cost: steps of the batches, residual evaluations they made (each for all their lanes),
+    # iteration matrices formed
+    batch_steps: int = 0
+    batch_iterations: int = 0
+    matrices_formed: int = 0
 
 
 @dataclass
 class History:
-    """Time histories of one run (rows = recorded steps)."""
+    """Time histories of one run (rows = recorded steps).
+
+    ``spring_max`` / ``spring_min`` [N*m] are the run's envelopes as the scan defines them (with the
+    extrema between the steps when the settings ask for it), so they equal the scan's at the same
+    grid point; the recorded rows are at the steps."""
 
     t: np.ndarray
     q: np.ndarray
@@ -133,6 +176,13 @@ class History:
     hydro_torque: np.ndarray
     body_speed: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     stalled: bool = False
+    spring_max: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    spring_min: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    @property
+    def peak_abs(self) -> np.ndarray:
+        """Largest |torque| of each spring over the run [N*m] (the envelope, see the class doc)."""
+        return np.maximum(self.spring_max, -self.spring_min)
 
 
 def _fixed_mask(sysa: SystemArrays) -> np.ndarray:
@@ -147,7 +197,7 @@ def _fixed_mask(sysa: SystemArrays) -> np.ndarray:
 
 
 def beta_excursion(
-    sysa: SystemArrays, beta_max: np.ndarray, beta_min: np.ndarray, beta_limit: float = nm.BETA_MAX
+    sysa: SystemArrays, beta_max: np.ndarray, beta_min: np.ndarray, beta_limit: float = BETA_MAX
 ) -> str:
     """Which joint left (0, beta_limit) and the inclination it reached, as message text.
 
@@ -166,31 +216,100 @@ def beta_excursion(
     return ": " + ", ".join(parts) if parts else ""
 
 
-def _raise_status(status: int, t: float, step: int, where: PointInfo | None, extra: str = "") -> None:
+def _raise_status(status: int, t: float, step: int | None, where: PointInfo | None, extra: str = "") -> None:
     info = where or PointInfo()
     info = PointInfo(info.case, info.speed_rpm, info.phase_deg, info.beta0_deg, t, step, dict(info.extra))
-    if status == nm.ST_NEWTON:
+    if status == rc.ST_NEWTON:
         raise ConvergenceError("Newton iterations did not converge" + extra, info)
-    if status == nm.ST_COUPLING:
+    if status == rc.ST_COUPLING:
         raise ConvergenceError("torsion-inclination coupling iterations did not converge" + extra, info)
-    if status == nm.ST_STALL:
+    if status == rc.ST_STALL:
         raise StallError(
             "the propeller speed dropped to zero: the prime mover cannot carry the ice load" + extra, info
         )
-    if status == nm.ST_BETA_RANGE:
+    if status == rc.ST_BETA_RANGE:
         raise InclinationRangeError("a joint inclination left (0, 45) deg" + extra, info)
-    if status == nm.ST_NONFINITE:
+    if status == rc.ST_NONFINITE:
         raise AnalysisError("the state became non-finite" + extra, info)
-    if status == nm.ST_STEP_LIMIT:
+    if status == rc.ST_STEP_LIMIT:
         raise StallError(
             "the milling sequence did not end within the step limit (speed collapse)" + extra, info
         )
-    if status != nm.ST_OK:
+    if status == rc.ST_ANGLE_RANGE:
+        raise AnalysisError(
+            "an unwrapped shaft angle exceeded 1e8 rad (the run is far longer than any ice sequence)" + extra,
+            info,
+        )
+    if status != rc.ST_OK:
         raise AnalysisError(f"solver status {status}" + extra, info)
+
+
+# ---- kernel plumbing ----------------------------------------------------------------------------
+
+
+def _ice_record(ice: IceInput | None, time_speed: float = 0.0) -> rc.IceLoad:
+    if ice is None:
+        return rc.IceLoad(False, 1.0, np.zeros((3, 2)), 0.0)
+    return rc.IceLoad(True, float(ice.dphi), ice.stacked(), float(time_speed))
+
+
+def _lanes(sysa: SystemArrays, width: int) -> rc.Lanes:
+    return rc.new_lanes(sysa.n, sysa.body_i.shape[0], sysa.joint_i.shape[0], sysa.spring_i.shape[0], width)
+
+
+def _envelope(sysa: SystemArrays, width: int) -> rc.Envelope:
+    return rc.new_envelope(sysa.joint_i.shape[0], sysa.spring_i.shape[0], width)
+
+
+
+
+def _no_snapshots(n: int) -> rc.Snapshots:
+    return rc.new_snapshots(np.zeros(0), n)
+
+
+def _no_record(n: int, ns: int) -> rc.Record:
+    return rc.new_record(0, 0, n, ns)
+
+
+def _lane_status(E: rc.Envelope, lane: int) -> tuple[int, float, int]:
+    return int(E.count[rc.C_STATUS, lane]), float(E.lane[rc.END_T, lane]), int(E.count[rc.C_STEPS, lane])
+
+
+def _check_lane(
+    sysa: SystemArrays, E: rc.Envelope, lane: int, where: PointInfo | None, t_offset: float = 0.0
+) -> None:
+    status, t, step = _lane_status(E, lane)
+    if status not in (rc.ST_OK, rc.ST_STALLED):
+        extra = ""
+        if status == rc.ST_BETA_RANGE:
+            extra = beta_excursion(sysa, E.beta[rc.B_MAX, :, lane], E.beta[rc.B_MIN, :, lane])
+        _raise_status(status, t + t_offset, step, where, extra)
 
 
 def _tols(settings: SolverSettings) -> tuple[float, float]:
     return settings.tol_q, settings.tol_r * settings.torque_scale
+
+
+def body_states(sysa: SystemArrays, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Angles and speeds of every body [rad, rad/s] for states q, v of shape [n] or [m, n] (then
+    [m, nb] each), from the solver's own kinematics."""
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    v = np.atleast_2d(np.asarray(v, dtype=float))
+    m = q.shape[0]
+    L = _lanes(sysa, max(m, 1))
+    L.coord[rc.Q, :, :m] = q.T
+    L.coord[rc.V, :, :m] = v.T
+    residual(sysa.record(), _ice_record(None), L, m, 0.0, 0.0)
+    return L.body[rc.TH, :, :m].T.copy(), L.body[rc.OM, :, :m].T.copy()
+
+
+def body_speeds(sysa: SystemArrays, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(speed [rad/s], angle [rad]) of every body at one state."""
+    th, om = body_states(sysa, q, v)
+    return om[0], th[0]
+
+
+# ---- the static start and the periodic steady state ------------------------------------------------
 
 
 def static_start(
@@ -201,40 +320,34 @@ def static_start(
     Newton on the quasi-static residual (inertia terms dropped) with the prime-mover coordinate held;
     returns q at t = 0 (prime-mover angle 0). ``where`` (case, speed, beta0) goes into the errors."""
     n = sysa.n
-    q = np.zeros(n)
-    q[sysa.beta_mask] = sysa.joint_f[sysa.joint_i[:, 2] >= 0, 1] if sysa.beta_mask.any() else 0.0
-    v = op.coordinate_speeds.copy()
+    sy = sysa.record()
+    L = _lanes(sysa, 1)
+    if sysa.beta_mask.any():
+        L.coord[rc.Q, sysa.beta_mask, 0] = sysa.joint_f[sysa.joint_i[:, 2] >= 0, 1]
+    L.coord[rc.V, :, 0] = op.coordinate_speeds
+    L.flag[rc.ACTIVE, 0] = True
     mb = int(sysa.load_i[L_MOTOR_BODY])
     hold = int(sysa.body_i[mb, 1])
-    free = np.ones(n, dtype=bool)
-    if hold >= 0:
-        free[hold] = False
-    ice = IceInput.none()
     tq, tr = _tols(settings)
-    for _ in range(50):
-        _M, rest, Kq, _Cv, _, _ = assemble(
-            q, v, np.zeros(n), *sysa.args(), ice.stacked(), ice.dphi, False, 0.0, 0.0, 0.0, 0.0, 0.0, True
-        )
-        r = rest[free]
-        Kf = Kq[np.ix_(free, free)]
-        try:
-            dq = np.linalg.solve(Kf, -r)
-        except np.linalg.LinAlgError as exc:
-            raise AnalysisError(f"static equilibrium: singular stiffness ({exc})", where) from None
-        q[free] += dq
-        if np.max(np.abs(dq)) < tq and np.max(np.abs(r)) < max(tr, 1e-6):
-            break
-    else:
-        k = int(np.argmax(np.abs(r)))
-        names = [c for c, f in zip(sysa.names.get("coordinates", []), free, strict=False) if f]
-        at = f" at '{names[k]}'" if k < len(names) else ""
+    its, ok, rmax, kmax, dmax = mk.static_equilibrium(sy, _ice_record(None), L, hold, tq, max(tr, 1e-6), 50)
+    q = L.coord[rc.Q, :, 0].copy()
+    if not np.all(np.isfinite(q)):
+        raise AnalysisError("static equilibrium: singular stiffness (the line is not held together)", where)
+    if not ok:
+        names = sysa.names.get("coordinates", [])
+        at = f" at '{names[kmax]}'" if 0 <= kmax < len(names) else ""
         raise ConvergenceError(
             "static equilibrium at the operating speed did not converge in 50 Newton iterations "
-            f"(largest residual torque {float(np.abs(r[k])):.4g} N*m{at}, last correction "
-            f"{float(np.max(np.abs(dq))):.3g} rad, tolerance {tq:.3g} rad)",
+            f"(largest residual torque {rmax:.4g} N*m{at}, last correction {dmax:.3g} rad, "
+            f"tolerance {tq:.3g} rad)",
             where,
         )
+    del n
     return q
+
+
+def _loaded(sysa: SystemArrays, op: OperatingPoint) -> SystemArrays:
+    return sysa.with_loads(w_ref=op.motor_speed, t_ff=op.feedforward_torque, q0=op.q0, w0=op.w0)
 
 
 def steady_state(
@@ -247,124 +360,125 @@ def steady_state(
     """Run to the periodic steady state, then snapshot the state at each phase of the reference body.
 
     The ice start phase phi0 is the angle of the phase-reference body (the first joint's input yoke,
-    or the prime mover) modulo 2 pi. After ``settle_revolutions`` propeller revolutions, one more
-    revolution of the reference body is run and the state is captured where the reference angle
-    equals each phase (a shortened Newmark step lands exactly on it).
-    """
-    sysa = sysa.with_loads(w_ref=op.motor_speed, t_ff=op.feedforward_torque, q0=op.q0, w0=op.w0)
-    args = sysa.args()
-    fixed = _fixed_mask(sysa)
+    or the prime mover) modulo 2 pi. After ``settle_revolutions`` propeller revolutions, two more
+    revolutions of the reference body give the periodicity and the vibratory envelope, and one more
+    captures the state where the reference angle equals each phase (a shortened Newmark step lands
+    exactly on it)."""
+    sysa = _loaded(sysa, op)
+    sy = sysa.record()
+    cfg = settings.record()
+    ice = _ice_record(None)
+    n = sysa.n
+    ns = sysa.spring_i.shape[0]
     q0 = static_start(sysa, op, settings, where)
-    v0 = op.coordinate_speeds.copy()
-    ice = IceInput.none()
-    ice_arr = ice.stacked()
-    a0, _, _ = nm.consistent_acceleration(q0, v0, 0.0, 0.0, fixed, args, ice_arr, ice.dphi, False, 0.0, 0.0)
+    L = _lanes(sysa, 1)
+    S = _lanes(sysa, 1)
+    L.coord[rc.Q, :, 0] = q0
+    L.coord[rc.V, :, 0] = op.coordinate_speeds
+    L.flag[rc.ACTIVE, 0] = True
+    mk.consistent_acceleration(sy, ice, L, 1, 0.0)
     dt = settings.dt
-    w_prop = abs(op.w0) if op.w0 else 1.0
-    # settle for whole revolutions of the reference body
     pb = int(sysa.load_i[L_PROP_BODY])
     rb = int(sysa.load_i[L_PHASE_BODY])
-    w_all, _ = body_speeds(q0, v0, sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f)
+    w_all, _ = body_speeds(sysa, q0, op.coordinate_speeds)
     w_ref_body = w_all[rb]
     w_prop = w_all[pb]
     if w_ref_body <= 0 or w_prop <= 0:
         raise AnalysisError("the operating speed must be positive", where)
-    settle_time = settings.settle_revolutions * 2 * math.pi / w_prop
-    n_settle = max(1, math.ceil(settle_time / dt))
-    tq, tr = _tols(settings)
-    common = (
-        fixed,
-        sysa.beta_mask,
-        settings.coupling_code(),
-        settings.coupling_tol,
-        args,
-        ice_arr,
-        ice.dphi,
-        False,
-        0.0,
-        0.0,
-        0.0,
-        tq,
-        tr,
-        settings.max_newton,
-        settings.max_coupling,
-        -1e300,
-    )
-    res = nm.integrate(q0, v0, a0, 0.0, 0.0, 0.0, dt, n_settle, *common, 0, np.zeros(0))
-    _check(res, where, sysa=sysa)
-    q, v, a, z, e, t = res[0], res[1], res[2], res[3], res[4], res[5]
-    steps = int(res[6])
-    newton = int(res[17])
-    coupling = int(res[18])
-    # two reference revolutions to measure periodicity and the pre-ice vibratory envelope, then one
-    # more with the phase snapshots (side branches; the trajectory is the same whatever the phases)
-    _, th = body_speeds(q, v, sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f)
-    start = math.floor(th[rb] / (2 * math.pi)) + 1
+    n_settle = max(1, math.ceil(settings.settle_revolutions * 2 * math.pi / w_prop / dt))
+    none, norec = _no_snapshots(n), _no_record(n, ns)
+    steps = newton = sweeps = 0
+
+    def run(nsteps: int, targets: np.ndarray, stop: bool) -> tuple[rc.Envelope, rc.Snapshots, float]:
+        nonlocal steps, newton, sweeps
+        work, E = _envelope(sysa, 1), _envelope(sysa, 1)
+        snaps = rc.new_snapshots(targets, n) if targets.size else none
+        t_end, done, taken, _, _, _ = mk.march(sy, ice, cfg, L, S, work, E, 1, t_now, nsteps, 1e300, snaps, stop, norec)
+        _check_lane(sysa, E, 0, where)
+        steps += int(done)
+        newton += int(E.count[rc.C_EVALS, 0])
+        sweeps = max(sweeps, int(E.count[rc.C_SWEEPS, 0]))
+        if taken != targets.size:
+            raise AnalysisError("the reference body did not reach every snapshot angle (steady state)", where)
+        return E, snaps, float(t_end)
+
+    t_now = 0.0
+    _, _, t_now = run(n_settle, np.zeros(0), False)
+    th_ref = float(L.body[rc.TH, rb, 0] + L.body[rc.DTH, rb, 0])
+    start = math.floor(th_ref / (2 * math.pi)) + 1
     n_rev = math.ceil(2 * math.pi / (w_ref_body * dt) * 1.5) + 10
     envs = []
     for rev in range(2):
         target = np.array([(start + rev + 1) * 2 * math.pi])
-        res = nm.integrate(q, v, a, z, e, t, dt, 3 * n_rev, *common, 0, target, 0.0, True)
-        _check(res, where, sysa=sysa)
-        if res[R_SNAP_Q].shape[0] != 1:
-            raise AnalysisError("the reference body did not complete a revolution (steady state)", where)
-        q, v, a = res[0], res[1], res[2]
-        z, e, t = float(res[3]), float(res[4]), float(res[5])
-        envs.append((res[9].copy(), res[10].copy()))
-        steps += int(res[6])
-        newton += int(res[17])
-        coupling += int(res[18])
+        E, _, t_now = run(3 * n_rev, target, True)
+        envs.append((E.spring[rc.S_MAX, :, 0].copy(), E.spring[rc.S_MIN, :, 0].copy()))
     change = max(
         float(np.max(np.abs(envs[1][0] - envs[0][0]), initial=0.0)),
         float(np.max(np.abs(envs[1][1] - envs[0][1]), initial=0.0)),
     )
-    periodicity = change / settings.torque_scale
     base = (start + 2) * 2 * math.pi
     phases = np.mod(np.asarray(phases, dtype=float), 2 * math.pi)
     order = np.argsort(phases, kind="stable")
     targets = base + phases[order]
-    res = nm.integrate(q, v, a, z, e, t, dt, 3 * n_rev, *common, 0, targets, 0.0, True)
-    _check(res, where, sysa=sysa)
-    if res[R_SNAP_Q].shape[0] != targets.size:
-        raise AnalysisError("not every ice start phase was reached in the snapshot revolution", where)
+    _, snaps, t_now = run(3 * n_rev, targets, True)
     inv = np.empty_like(order)
     inv[order] = np.arange(order.size)
-    snap = [np.ascontiguousarray(res[k][inv]) for k in range(R_SNAP_Q, R_SNAP_Q + 6)]
-    steps += int(res[6])
-    newton += int(res[17])
-    coupling += int(res[18])
     return SteadyState(
-        q=res[0],
-        v=res[1],
-        a=res[2],
-        z=float(res[3]),
-        e=float(res[4]),
-        t=float(res[5]),
-        snap_q=snap[0],
-        snap_v=snap[1],
-        snap_z=snap[2],
-        snap_e=snap[3],
-        snap_t=snap[4],
-        snap_phase=snap[5],
+        q=L.coord[rc.Q, :, 0].copy(),
+        v=L.coord[rc.V, :, 0].copy(),
+        a=L.coord[rc.A, :, 0].copy(),
+        z=float(L.lane[rc.Z, 0]),
+        e=float(L.lane[rc.E, 0]),
+        t=t_now,
+        snap_q=np.ascontiguousarray(snaps.q[inv]),
+        snap_v=np.ascontiguousarray(snaps.v[inv]),
+        snap_z=np.ascontiguousarray(snaps.z[inv]),
+        snap_e=np.ascontiguousarray(snaps.e[inv]),
+        snap_t=np.ascontiguousarray(snaps.t[inv]),
+        snap_phase=np.ascontiguousarray(snaps.phase[inv]),
         phases=phases,
         vib_max=envs[1][0],
         vib_min=envs[1][1],
-        periodicity=periodicity,
+        periodicity=change / settings.torque_scale,
         steps=steps,
         newton_iterations=newton,
-        coupling_iterations=coupling,
+        coupling_iterations=sweeps,
     )
 
 
-def _check(
-    res: tuple, where: PointInfo | None, t_offset: float = 0.0, sysa: SystemArrays | None = None
+# ---- the ice sequence: all phases in lockstep, or one phase with histories -------------------------
+
+
+def _start_lanes(
+    sysa: SystemArrays, sy: rc.System, ice: rc.IceLoad, L: rc.Lanes, q: np.ndarray, v: np.ndarray,
+    z: np.ndarray, e: np.ndarray, width: int,
 ) -> None:
-    status = int(res[7])
-    if status not in (nm.ST_OK, nm.ST_STALLED):
-        extra = ""
-        if status == nm.ST_BETA_RANGE and sysa is not None:
-            extra = beta_excursion(sysa, res[12], res[13])
-        _raise_status(status, float(res[5]) + t_offset, int(res[8]), where, extra)
+    """Load the first ``len(q)`` lanes with states (the rest repeat the last one), set each lane's
+    first-impact angle and a consistent acceleration, and reset the iteration state."""
+    m = q.shape[0]
+    idx = np.minimum(np.arange(width), m - 1)
+    L.coord[rc.Q, :, :width] = q[idx].T
+    L.coord[rc.V, :, :width] = v[idx].T
+    L.coord[rc.A, :, :width] = 0.0
+    L.lane[rc.Z, :width] = z[idx]
+    L.lane[rc.E, :width] = e[idx]
+    L.flag[rc.ACTIVE, :width] = True
+    L.lane[rc.RHO] = 1.0
+    L.lane[rc.RHO_AGE] = 1e9
+    L.lane[rc.H_K] = 0.0
+    L.flag[rc.REFRESH] = True
+    residual(sy, _ice_record(None), L, width, 0.0, 0.0)
+    th_p0 = L.body[rc.TH, int(sysa.load_i[L_PROP_BODY]), :width]
+    L.lane[rc.TH_P0, :width] = th_p0
+    L.lane[rc.COS_C, :width] = np.cos(th_p0)
+    L.lane[rc.SIN_C, :width] = np.sin(th_p0)
+    mk.consistent_acceleration(sy, ice, L, width, 0.0)
+
+
+def _phi_end_and_steps(sysa: SystemArrays, settings: SolverSettings, ice: IceInput, w_prop: float) -> tuple[float, int]:
+    phi_end = ice.span + settings.tail_revolutions * 2 * math.pi
+    nominal_steps = phi_end / (max(1e-9, w_prop) * settings.dt)
+    return phi_end, math.ceil(3.0 * nominal_steps) + 100
 
 
 def ice_batch(
@@ -375,74 +489,105 @@ def ice_batch(
     ice: IceInput,
     where: PointInfo | None = None,
     ice_time_speed: float = 0.0,
+    lanes: int = LANES,
 ) -> BatchResult:
-    """Run the ice sequence (plus the decay tail) from every snapshot of ``steady``.
+    """Run the ice sequence (plus the decay tail) from every snapshot of ``steady``, ``lanes`` phases
+    in lockstep at a time (a phase's numbers do not depend on which others share its batch).
 
     ``ice_time_speed > 0``: the table follows time at that speed (comparisons with linear tools only)."""
-    sysa = sysa.with_loads(w_ref=op.motor_speed, t_ff=op.feedforward_torque, q0=op.q0, w0=op.w0)
-    fixed = _fixed_mask(sysa)
-    phi_end = ice.span + settings.tail_revolutions * 2 * math.pi
-    w_p = abs(op.w0) * 0 + max(1e-9, _prop_speed(sysa, steady))
-    nominal_steps = phi_end / (w_p * settings.dt)
-    max_steps = math.ceil(3.0 * nominal_steps) + 100
-    tq, tr = _tols(settings)
-    out = nm.run_phase_batch(
-        steady.snap_q,
-        steady.snap_v,
-        steady.snap_z,
-        steady.snap_e,
-        steady.snap_t,
-        settings.dt,
-        max_steps,
-        fixed,
-        sysa.beta_mask,
-        settings.coupling_code(),
-        settings.coupling_tol,
-        sysa.args(),
-        ice.stacked(),
-        ice.dphi,
-        phi_end,
-        tq,
-        tr,
-        settings.max_newton,
-        settings.max_coupling,
-        settings.min_prop_speed,
-        ice_time_speed,
-    )
-    status = out[8]
-    stalled = status == nm.ST_STALLED
-    bad = np.flatnonzero((status != nm.ST_OK) & ~stalled)
+    sysa = _loaded(sysa, op)
+    sy = sysa.record()
+    cfg = settings.record()
+    icer = _ice_record(ice, ice_time_speed)
+    n, ns, nj = sysa.n, sysa.spring_i.shape[0], sysa.joint_i.shape[0]
+    P = steady.snap_q.shape[0]
+    w_p = _prop_speed(sysa, steady)
+    phi_end, max_steps = _phi_end_and_steps(sysa, settings, ice, w_p)
+    width = max(16, min(lanes, 16 * math.ceil(P / 16)))
+    L = _lanes(sysa, width)
+    S = _lanes(sysa, 1)
+    none, norec = _no_snapshots(n), _no_record(n, ns)
+    out = {
+        k: np.zeros((P, d)) for k, d in (("max", ns), ("min", ns), ("tmax", ns), ("bmax", nj), ("bmin", nj))
+    }
+    pw, mw, mT, tfail = (np.zeros(P) for _ in range(4))
+    status, evals, sweeps, steps = (np.zeros(P, dtype=np.int64) for _ in range(4))
+    batch_steps = batch_iters = batch_formed = 0
+    for lo in range(0, P, width):
+        m = min(width, P - lo)
+        w = min(width, 16 * math.ceil(m / 16))
+        sl = slice(lo, lo + m)
+        _start_lanes(sysa, sy, icer, L, steady.snap_q[sl], steady.snap_v[sl], steady.snap_z[sl], steady.snap_e[sl], w)
+        work, E = _envelope(sysa, width), _envelope(sysa, width)
+        _, done, _, _, iters, formed = mk.march(sy, icer, cfg, L, S, work, E, w, 0.0, max_steps, phi_end, none, False, norec)
+        batch_steps += done
+        batch_iters += iters
+        batch_formed += formed
+        out["max"][sl] = E.spring[rc.S_MAX, :, :m].T
+        out["min"][sl] = E.spring[rc.S_MIN, :, :m].T
+        out["tmax"][sl] = E.spring[rc.S_TABS, :, :m].T
+        out["bmax"][sl] = E.beta[rc.B_MAX, :, :m].T
+        out["bmin"][sl] = E.beta[rc.B_MIN, :, :m].T
+        pw[sl] = E.lane[rc.PW_MIN, :m]
+        mw[sl] = E.lane[rc.MW_MIN, :m]
+        mT[sl] = E.lane[rc.MT_MAX, :m]
+        tfail[sl] = E.lane[rc.END_T, :m]
+        status[sl] = E.count[rc.C_STATUS, :m]
+        evals[sl] = E.count[rc.C_EVALS, :m]
+        sweeps[sl] = E.count[rc.C_SWEEPS, :m]
+        steps[sl] = E.count[rc.C_STEPS, :m]
+    stalled = status == rc.ST_STALLED
+    bad = np.flatnonzero((status != rc.ST_OK) & ~stalled)
     if bad.size:
         p = int(bad[0])
         info = where or PointInfo()
-        info = PointInfo(
-            info.case, info.speed_rpm, math.degrees(steady.phases[p]), info.beta0_deg, None, None
-        )
-        extra = beta_excursion(sysa, out[3][p], out[4][p]) if status[p] == nm.ST_BETA_RANGE else ""
-        _raise_status(
-            int(status[p]), float(out[9][p]), int(out[12][p]), info, f"{extra} ({bad.size} phase(s) failed)"
-        )
+        info = PointInfo(info.case, info.speed_rpm, math.degrees(steady.phases[p]), info.beta0_deg, None, None)
+        extra = beta_excursion(sysa, out["bmax"][p], out["bmin"][p]) if status[p] == rc.ST_BETA_RANGE else ""
+        _raise_status(int(status[p]), float(tfail[p]), int(steps[p]), info, f"{extra} ({bad.size} phase(s) failed)")
     return BatchResult(
         phases=steady.phases.copy(),
-        spring_max=out[0],
-        spring_min=out[1],
-        time_of_absmax=out[2],
-        beta_max=out[3],
-        beta_min=out[4],
-        prop_speed_min=out[5],
-        motor_speed_min=out[6],
-        motor_torque_max=out[7],
-        newton_iterations=out[10],
-        coupling_max=out[11],
-        steps=out[12],
+        spring_max=out["max"],
+        spring_min=out["min"],
+        time_of_absmax=out["tmax"],
+        beta_max=out["bmax"],
+        beta_min=out["bmin"],
+        prop_speed_min=pw,
+        motor_speed_min=mw,
+        motor_torque_max=mT,
+        newton_iterations=evals,
+        coupling_max=sweeps,
+        steps=steps,
         stalled=stalled,
-        stall_time=np.where(stalled, out[9], 0.0),
+        stall_time=np.where(stalled, tfail, 0.0),
+        batch_steps=batch_steps,
+        batch_iterations=batch_iters,
+        matrices_formed=batch_formed,
     )
 
 
 def _prop_speed(sysa: SystemArrays, steady: SteadyState) -> float:
-    w, _ = body_speeds(steady.q, steady.v, sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f)
+    w, _ = body_speeds(sysa, steady.q, steady.v)
     return float(w[int(sysa.load_i[L_PROP_BODY])])
+
+
+def _history(sysa: SystemArrays, rec: rc.Record, taken: int, E: rc.Envelope, stalled: bool) -> History:
+    hq = rec.q[:taken].copy()
+    hv = rec.v[:taken].copy()
+    _, speeds = body_states(sysa, hq, hv) if taken else (None, np.zeros((0, sysa.body_i.shape[0])))
+    return History(
+        t=rec.t[:taken].copy(),
+        q=hq,
+        v=hv,
+        spring_torque=rec.spring_T[:taken].copy(),
+        motor_torque=rec.loads[:taken, 0].copy(),
+        ice_torque=rec.loads[:taken, 1].copy(),
+        bending_moment=rec.loads[:taken, 2].copy(),
+        hydro_torque=rec.loads[:taken, 3].copy(),
+        body_speed=speeds,
+        stalled=stalled,
+        spring_max=E.spring[rc.S_MAX, :, 0].copy(),
+        spring_min=E.spring[rc.S_MIN, :, 0].copy(),
+    )
 
 
 def ice_history(
@@ -456,82 +601,29 @@ def ice_history(
     pre_time: float = 0.0,
     where: PointInfo | None = None,
 ) -> History:
-    """Recompute one phase's ice run with full time histories (time measured from the ice start)."""
-    sysa = sysa.with_loads(w_ref=op.motor_speed, t_ff=op.feedforward_torque, q0=op.q0, w0=op.w0)
-    args = sysa.args()
-    fixed = _fixed_mask(sysa)
-    q0 = steady.snap_q[phase_index].copy()
-    v0 = steady.snap_v[phase_index].copy()
-    z0 = float(steady.snap_z[phase_index])
-    e0 = float(steady.snap_e[phase_index])
-    w, th = body_speeds(q0, v0, sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f)
-    pb = int(sysa.load_i[L_PROP_BODY])
-    th_p0 = float(th[pb])
-    ice_arr = ice.stacked()
-    a0, _, _ = nm.consistent_acceleration(q0, v0, z0, e0, fixed, args, ice_arr, ice.dphi, True, th_p0, th_p0)
-    phi_end = ice.span + settings.tail_revolutions * 2 * math.pi
-    max_steps = math.ceil(3.0 * phi_end / (max(w[pb], 1e-9) * settings.dt)) + 100
-    tq, tr = _tols(settings)
-    res = nm.integrate(
-        q0,
-        v0,
-        a0,
-        z0,
-        e0,
-        0.0,
-        settings.dt,
-        max_steps,
-        fixed,
-        sysa.beta_mask,
-        settings.coupling_code(),
-        settings.coupling_tol,
-        args,
-        ice_arr,
-        ice.dphi,
-        True,
-        th_p0,
-        th_p0,
-        phi_end,
-        tq,
-        tr,
-        settings.max_newton,
-        settings.max_coupling,
-        settings.min_prop_speed,
-        record_every,
-        np.zeros(0),
-    )
-    _check(res, where, sysa=sysa)
-    stalled = int(res[7]) == nm.ST_STALLED
-    hq, hv = res[21], res[22]
-    speeds = np.zeros((hq.shape[0], sysa.body_i.shape[0]))
-    for i in range(hq.shape[0]):
-        speeds[i], _ = body_speeds(hq[i], hv[i], sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f)
-    hx = res[24]
-    return History(
-        t=res[20],
-        q=hq,
-        v=hv,
-        spring_torque=res[23],
-        motor_torque=hx[:, 0],
-        ice_torque=hx[:, 3],
-        bending_moment=hx[:, 4],
-        hydro_torque=hx[:, 5],
-        body_speed=speeds,
-        stalled=stalled,
-    )
+    """Recompute one phase's ice run with full time histories (time measured from the ice start).
 
-
-def natural_frequencies(sysa: SystemArrays, q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Undamped natural frequencies [Hz] of the tangent system at the state (q, v), ascending,
-    rigid-body mode(s) included as ~0. Used for the automatic time step."""
-    n = sysa.n
-    M, _, Kq, _, _, _ = assemble(
-        q, v, np.zeros(n), *sysa.args(), IceInput.none().stacked(), 1.0, False, 0.0, 0.0, 0.0, 0.0, 0.0, True
+    The lane is computed exactly as in ``ice_batch`` (same kernel, same per-lane decisions), so its
+    envelope equals the batch's at that phase."""
+    del pre_time
+    sysa = _loaded(sysa, op)
+    sy = sysa.record()
+    cfg = settings.record()
+    icer = _ice_record(ice)
+    n, ns = sysa.n, sysa.spring_i.shape[0]
+    w_p = _prop_speed(sysa, steady)
+    phi_end, max_steps = _phi_end_and_steps(sysa, settings, ice, w_p)
+    sl = slice(phase_index, phase_index + 1)
+    L = _lanes(sysa, 1)
+    S = _lanes(sysa, 1)
+    _start_lanes(sysa, sy, icer, L, steady.snap_q[sl], steady.snap_v[sl], steady.snap_z[sl], steady.snap_e[sl], 1)
+    work, E = _envelope(sysa, 1), _envelope(sysa, 1)
+    rec = rc.new_record(max(1, int(record_every)), max_steps, n, ns)
+    _, _, _, taken, _, _ = mk.march(
+        sy, icer, cfg, L, S, work, E, 1, 0.0, max_steps, phi_end, _no_snapshots(n), False, rec
     )
-    Ks = 0.5 * (Kq + Kq.T)
-    evals = np.linalg.eigvals(np.linalg.solve(M, Ks))
-    lam = np.clip(np.sort(np.real(evals)), 0.0, None)
-    return np.sqrt(lam) / (2 * math.pi)
+    _check_lane(sysa, E, 0, where)
+    return _history(sysa, rec, int(taken), E, int(E.count[rc.C_STATUS, 0]) == rc.ST_STALLED)
 
 
 def march(
@@ -549,108 +641,89 @@ def march(
     tol_r: float = 1e-6,
     z0: float = 0.0,
     ice_time_speed: float = 0.0,
+    extrema: str = "steps",
 ) -> tuple[History, dict]:
     """Integrate ``nsteps`` steps from (q0, v0) with a consistent initial acceleration.
 
     A thin wrapper used by tests, examples and the verification scripts; the loads are those packed in
     ``sysa``. With ``ice`` the table is applied from the start (propeller angle ``ice_start_angle``);
     with ``ice_time_speed > 0`` the table follows time at that fixed speed instead of the propeller
-    angle (only for comparisons with linear time-domain tools).
-    Returns the history and a dict of counters (newton, coupling iterations, steps)."""
-    fixed = _fixed_mask(sysa)
-    args = sysa.args()
-    ice_on = ice is not None
-    ice = ice or IceInput.none()
-    ice_arr = ice.stacked()
-    q0 = np.asarray(q0, dtype=float).copy()
-    v0 = np.asarray(v0, dtype=float).copy()
-    a0, _, _ = nm.consistent_acceleration(
-        q0,
-        v0,
-        z0,
-        0.0,
-        fixed,
-        args,
-        ice_arr,
-        ice.dphi,
-        ice_on,
-        ice_start_angle,
-        ice_start_angle,
-        ice_time_speed,
-        0.0,
+    angle (only for comparisons with linear time-domain tools). ``tol_q`` [rad] bounds the estimated
+    error of each step (``tol_r`` is kept for compatibility; the step criterion is on q).
+    Returns the history and a dict of counters (residual evaluations, most iterations in a step,
+    steps)."""
+    del tol_r
+    sy = sysa.record()
+    settings = SolverSettings(
+        dt=dt, coupling=coupling, coupling_tol=coupling_tol, tol_q=tol_q, max_newton=50, max_coupling=200,
+        min_prop_speed=-1e300, extrema=extrema,
     )
-    code = SolverSettings(dt=dt, coupling=coupling).coupling_code()
-    res = nm.integrate(
-        q0,
-        v0,
-        a0,
-        z0,
-        0.0,
-        0.0,
-        dt,
-        nsteps,
-        fixed,
-        sysa.beta_mask,
-        code,
-        coupling_tol,
-        args,
-        ice_arr,
-        ice.dphi,
-        ice_on,
-        ice_start_angle,
-        ice_start_angle,
-        1e300,
-        tol_q,
-        tol_r,
-        50,
-        200,
-        -1e300,
-        record_every,
-        np.zeros(0),
-        ice_time_speed,
+    cfg = settings.record()
+    icer = _ice_record(ice, ice_time_speed)
+    n, ns = sysa.n, sysa.spring_i.shape[0]
+    L = _lanes(sysa, 1)
+    S = _lanes(sysa, 1)
+    L.coord[rc.Q, :, 0] = np.asarray(q0, dtype=float)
+    L.coord[rc.V, :, 0] = np.asarray(v0, dtype=float)
+    L.lane[rc.Z, 0] = z0
+    L.flag[rc.ACTIVE, 0] = True
+    L.lane[rc.TH_P0, 0] = ice_start_angle
+    L.lane[rc.COS_C, 0] = math.cos(ice_start_angle)
+    L.lane[rc.SIN_C, 0] = math.sin(ice_start_angle)
+    mk.consistent_acceleration(sy, icer, L, 1, 0.0)
+    work, E = _envelope(sysa, 1), _envelope(sysa, 1)
+    rec = rc.new_record(max(1, int(record_every)), nsteps, n, ns)
+    _, done, _, taken, _, _ = mk.march(
+        sy, icer, cfg, L, S, work, E, 1, 0.0, nsteps, 1e300, _no_snapshots(n), False, rec
     )
-    _check(res, None, sysa=sysa)
-    hx = res[24]
-    hist = History(
-        t=res[20],
-        q=res[21],
-        v=res[22],
-        spring_torque=res[23],
-        motor_torque=hx[:, 0],
-        ice_torque=hx[:, 3],
-        bending_moment=hx[:, 4],
-        hydro_torque=hx[:, 5],
-    )
+    _check_lane(sysa, E, 0, None)
+    hist = _history(sysa, rec, int(taken), E, False)
     return hist, {
-        "newton": int(res[17]),
-        "coupling": int(res[18]),
-        "coupling_max": int(res[19]),
-        "steps": int(res[6]),
+        "newton": int(E.count[rc.C_EVALS, 0]),
+        "coupling": int(E.count[rc.C_EVALS, 0]),
+        "coupling_max": int(E.count[rc.C_SWEEPS, 0]),
+        "steps": int(done),
     }
 
 
 def energy_terms(sysa: SystemArrays, q: np.ndarray, v: np.ndarray) -> tuple[float, float, float]:
     """(kinetic energy [J], potential energy [J], dissipated power [W]) at one state.
 
-    Dissipation = sum c (omega_a - omega_b)^2 over springs + sum c_abs omega^2 + c_beta beta'^2
-    + v^T C_global v. The propeller law and the ice are external loads (work terms), not dissipation."""
-    from shaftcheck.solver.dynamics import kinetic_energy, potential_energy
+    Kinetic: 1/2 sum J omega^2 over the bodies + 1/2 sum I_k w_k^2 over the spider arms (rates from
+    shaftcheck.model.joints) + 1/2 J_beta beta'^2. Dissipation = sum c (omega_a - omega_b)^2 over
+    springs + sum c_abs omega^2 + c_beta beta'^2 + v^T C_global v. The propeller law and the ice are
+    external loads (work terms), not dissipation."""
+    T, V, P = energy_series(sysa, np.atleast_2d(q), np.atleast_2d(v))
+    return float(T[0]), float(V[0]), float(P[0])
 
-    T = float(kinetic_energy(q, v, sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f))
-    V = float(
-        potential_energy(
-            q, sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f, sysa.spring_i, sysa.spring_f
-        )
-    )
-    w, _ = body_speeds(q, v, sysa.body_i, sysa.body_f, sysa.joint_i, sysa.joint_f)
-    P = 0.0
-    for (a, b), (_, c) in zip(sysa.spring_i, sysa.spring_f, strict=True):
-        P += c * (w[a] - w[b]) ** 2
-    P += float(np.sum(sysa.body_f[:, 1] * w**2))
+
+def energy_series(sysa: SystemArrays, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``energy_terms`` for states q, v of shape [m, n]: arrays of m values each."""
+    q = np.asarray(q, dtype=float)
+    v = np.asarray(v, dtype=float)
+    th, w = body_states(sysa, q, v)
+    J = sysa.body_f[:, 0]
+    T = 0.5 * np.sum(J * w**2, axis=1)
+    V = np.zeros(q.shape[0])
+    P = np.zeros(q.shape[0])
+    for (a, b), (k, c) in zip(sysa.spring_i, sysa.spring_f, strict=True):
+        V += 0.5 * k * (th[:, a] - th[:, b]) ** 2
+        P += c * (w[:, a] - w[:, b]) ** 2
+    P += np.sum(sysa.body_f[:, 1] * w**2, axis=1)
     for j in range(sysa.joint_i.shape[0]):
+        s_body = int(sysa.joint_i[j, 0])
         bc = int(sysa.joint_i[j, 2])
+        jf = sysa.joint_f[j]
+        beta = q[:, bc] if bc >= 0 else np.full(q.shape[0], jf[1])
+        bdot = v[:, bc] if bc >= 0 else np.zeros(q.shape[0])
+        x = th[:, s_body] + jf[0]
+        a1, b1, a2, _, a3, _ = _joints.spider_rate_coefficients(x, beta)
+        w_in = w[:, s_body]
+        T += 0.5 * (jf[2] * (a1 * w_in + b1 * bdot) ** 2 + jf[3] * (a2 * w_in) ** 2 + jf[4] * (a3 * w_in) ** 2)
         if bc >= 0:
-            P += sysa.joint_f[j, 7] * v[bc] ** 2
-    if sysa.global_damping.shape[0] == v.size:
-        P += float(v @ sysa.global_damping @ v)
+            T += 0.5 * jf[5] * bdot**2
+            V += 0.5 * jf[6] * (beta - jf[8]) ** 2
+            P += jf[7] * bdot**2
+    if sysa.global_damping.shape[0] == q.shape[1]:
+        P += np.einsum("mi,ij,mj->m", v, sysa.global_damping, v)
     return T, V, P

@@ -18,6 +18,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from shaftcheck.solver import records as R
+from shaftcheck.solver.records import System
+
 # body_i columns
 B_KIND, B_COORD, B_SRC, B_JOINT = 0, 1, 2, 3
 KIND_INDEPENDENT, KIND_GEAR, KIND_CARDAN = 0, 1, 2
@@ -129,18 +132,63 @@ class SystemArrays:
             self.names,
         )
 
-    def args(self) -> tuple:
-        """The positional array arguments of the compiled kernels, in order."""
-        return (
-            self.body_i,
-            self.body_f,
-            self.joint_i,
-            self.joint_f,
-            self.spring_i,
-            self.spring_f,
-            self.global_damping,
-            self.load_i,
-            self.load_f,
-            self.torque_curve,
-            self.harmonics,
+    def record(self) -> System:
+        """The named record the compiled kernels read (shaftcheck.solver.records.System)."""
+        jf = self.joint_f
+        nj = jf.shape[0]
+        joint_f = np.zeros((nj, R.N_JOINT_F))
+        joint_f[:, R.J_PSI] = jf[:, J_PSI]
+        joint_f[:, R.J_BETA] = jf[:, J_BETA]
+        joint_f[:, R.J_SINB] = np.sin(jf[:, J_BETA])
+        joint_f[:, R.J_COSB] = np.cos(jf[:, J_BETA])
+        joint_f[:, R.J_I1] = jf[:, J_I1]
+        joint_f[:, R.J_I2] = jf[:, J_I2]
+        joint_f[:, R.J_I3] = jf[:, J_I3]
+        joint_f[:, R.J_JB] = jf[:, J_JB]
+        joint_f[:, R.J_KB] = jf[:, J_KB]
+        joint_f[:, R.J_CB] = jf[:, J_CB]
+        joint_f[:, R.J_BREST] = jf[:, J_BREST]
+        joint_i = np.zeros((nj, 2), dtype=np.int64)
+        joint_i[:, R.J_IN] = self.joint_i[:, J_IN]
+        joint_i[:, R.J_BCOORD] = self.joint_i[:, J_BCOORD]
+        flags = np.zeros((2, self.n), dtype=np.bool_)
+        if int(self.load_i[L_CONTROL]) == CONTROL_FIXED_SPEED:
+            coord = int(self.body_i[int(self.load_i[L_MOTOR_BODY]), B_COORD])
+            if coord < 0:
+                raise ValueError("a fixed-speed prime mover must sit on an independent body")
+            flags[R.F_FIXED, coord] = True
+        flags[R.F_BETA] = self.beta_mask
+        n_t = int(np.count_nonzero(~self.beta_mask))
+        if self.beta_mask[:n_t].any():
+            raise ValueError("the inclination coordinates must come after the torsional ones")
+        return System(
+            body_i=np.ascontiguousarray(self.body_i, dtype=np.int64),
+            body_f=np.ascontiguousarray(self.body_f, dtype=np.float64),
+            joint_i=joint_i,
+            joint_f=joint_f,
+            spring_i=np.ascontiguousarray(self.spring_i, dtype=np.int64).reshape(-1, 2),
+            spring_f=np.ascontiguousarray(self.spring_f, dtype=np.float64).reshape(-1, 2),
+            global_damping=self._global_damping_block(),
+            torque_curve=np.ascontiguousarray(self.torque_curve, dtype=np.float64).reshape(-1, 2),
+            harmonics=np.ascontiguousarray(self.harmonics, dtype=np.float64).reshape(-1, 3),
+            coord_flags=flags,
+            motor_body=int(self.load_i[L_MOTOR_BODY]),
+            prop_body=int(self.load_i[L_PROP_BODY]),
+            phase_body=int(self.load_i[L_PHASE_BODY]),
+            bend_coord=int(self.load_i[L_BEND_COORD]),
+            control=int(self.load_i[L_CONTROL]),
+            n_torsional=n_t,
+            kp=float(self.load_f[L_KP]),
+            ki=float(self.load_f[L_KI]),
+            w_ref=float(self.load_f[L_WREF]),
+            t_ff=float(self.load_f[L_TFF]),
+            q0=float(self.load_f[L_Q0]),
+            w0=float(self.load_f[L_W0]),
         )
+
+    def _global_damping_block(self) -> np.ndarray:
+        """The global damping matrix, or an empty [0, 0] one when it is all zero (the kernels skip it)."""
+        Cg = np.ascontiguousarray(self.global_damping, dtype=np.float64)
+        if Cg.shape[0] != self.n or not np.any(Cg):
+            return np.zeros((0, 0))
+        return Cg
