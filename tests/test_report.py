@@ -490,6 +490,19 @@ def test_figures_drawn_in_this_process_are_those_the_pool_drew(doc, html, first_
     ]
 
 
+def test_pdf_prints_each_figure_as_an_image_of_the_same_svg(html):
+    # render.pdf_source: WeasyPrint reads a figure as an SVG image (XML parser) rather than as inline HTML
+    import base64
+
+    from shaftcheck.report.render import pdf_source
+
+    src = pdf_source(html)
+    images = re.findall(r'<img class="fig" alt="" src="data:image/svg\+xml;base64,([^"]+)">', src)
+    assert "<svg" not in src and len(images) == 21
+    assert [base64.b64decode(i).decode("utf-8") for i in images] == list(_inline_svgs(html).values())
+    assert _text(src) == _text(html)  # the rest of the document as it was
+
+
 def test_cached_render_redraws_nothing_and_gives_the_same_html(doc, html, figure_cache, monkeypatch):
     def no_drawing(job):
         raise AssertionError(f"{job.function} drawn although it is in the cache")
