@@ -57,7 +57,7 @@ C1, C2, C3, C4, C5, C6, C7, C8 = (
     1.0 / 20922789888000.0,
 )
 
-_jit = njit(error_model="numpy", cache=True, _nrt=False)
+_jit = njit(error_model="numpy", cache=True, _nrt=False, fastmath={"contract"})
 
 
 @_jit

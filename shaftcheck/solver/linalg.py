@@ -19,7 +19,7 @@ import numpy as np
 from numba import njit
 
 # _nrt=False: no reference counting of the (many) array views; the kernels allocate nothing
-_jit = njit(cache=True, error_model="numpy", nogil=True, _nrt=False)
+_jit = njit(cache=True, error_model="numpy", nogil=True, _nrt=False, fastmath={"contract"})
 
 
 @_jit

@@ -100,7 +100,7 @@ from shaftcheck.solver.records import (
 from shaftcheck.solver.residual import correct_accepted, residual
 
 # _nrt=False: no reference counting of the (many) array views; the kernels allocate nothing
-_jit = njit(cache=True, error_model="numpy", nogil=True, _nrt=False)
+_jit = njit(cache=True, error_model="numpy", nogil=True, _nrt=False, fastmath={"contract"})
 
 
 @_jit

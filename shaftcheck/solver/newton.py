@@ -56,13 +56,15 @@ from shaftcheck.solver.records import (
     T2,
     T3,
     VN,
+    A,
     Q,
     R,
+    V,
 )
 from shaftcheck.solver.residual import newmark_rates, residual
 
 # _nrt=False: no reference counting of the (many) array views; the kernels allocate nothing
-_jit = njit(cache=True, error_model="numpy", nogil=True, _nrt=False)
+_jit = njit(cache=True, error_model="numpy", nogil=True, _nrt=False, fastmath={"contract"})
 
 # relative size of the finite-difference perturbation of a coordinate, h_j = FD_STEP * (1 + |q_j|)
 FD_STEP = 1e-7
@@ -139,22 +141,31 @@ def refresh_matrix(sy, ice, L, W, h, t, staggered):
 
 @_jit
 def predict(sy, L, W, h, extrapolate):
-    """Starting point of the iterations: the Newmark update with a_{n+1} extrapolated linearly from
-    a_{n-1}, a_n (``extrapolate``) or held at a_n; prescribed coordinates move at their speed."""
+    """Starting point of the iterations, with its v and a by the Newmark rule: the update with
+    a_{n+1} extrapolated linearly from a_{n-1}, a_n (``extrapolate``) or held at a_n; prescribed
+    coordinates move at their speed (v = v_n, a = 0)."""
     C = L.coord
     hq = 0.25 * h * h
+    c0 = 4.0 / (h * h)
+    c4 = 4.0 / h
+    hh = 0.5 * h
     fixed = sy.coord_flags[F_FIXED]
     for i in range(C.shape[1]):
-        q, qn, vn, an, ap = C[Q, i], C[QN, i], C[VN, i], C[AN, i], C[APREV, i]
+        q, v, a, qn, vn, an, ap = C[Q, i], C[V, i], C[A, i], C[QN, i], C[VN, i], C[AN, i], C[APREV, i]
         if fixed[i]:
             for p in range(W):
                 q[p] = qn[p] + h * vn[p]
-        elif extrapolate:
-            for p in range(W):
-                q[p] = qn[p] + h * vn[p] + hq * (3.0 * an[p] - ap[p])
+                v[p] = vn[p]
+                a[p] = 0.0
         else:
+            k3 = 3.0 if extrapolate else 2.0
+            k1 = 1.0 if extrapolate else 0.0
             for p in range(W):
-                q[p] = qn[p] + h * vn[p] + 2.0 * hq * an[p]
+                qp = qn[p] + h * vn[p] + hq * (k3 * an[p] - k1 * ap[p])
+                ai = c0 * (qp - qn[p]) - c4 * vn[p] - an[p]
+                q[p] = qp
+                a[p] = ai
+                v[p] = vn[p] + hh * (an[p] + ai)
 
 
 @_jit
@@ -164,7 +175,8 @@ def solve_step(sy, ice, cfg, L, W, h, t_new, force_refresh, extrapolate, status)
     On return the coordinate rows Q, V, A hold the accepted states, DLAST the increment applied after
     the latest evaluation (whose kinematics and loads are left in L), L.evals the residual evaluations
     per lane; ``status`` [W] is set to ST_NEWTON / ST_COUPLING for lanes that did not converge.
-    Returns (iterations of the batch, i.e. the largest over the lanes; times the matrix was formed)."""
+    Returns (iterations of the batch, i.e. the largest over the lanes; times the matrix was formed).
+    Every per-lane decision is arithmetic on lane rows, so that it vectorises too."""
     C = L.coord
     n = C.shape[1]
     staggered = cfg.coupling == COUPLING_STAGGERED and sy.n_torsional < n
@@ -173,7 +185,14 @@ def solve_step(sy, ice, cfg, L, W, h, t_new, force_refresh, extrapolate, status)
     isbeta = sy.coord_flags[F_BETA]
     act, conv, refresh, stale = L.flag[ACTIVE], L.flag[CONV], L.flag[REFRESH], L.flag[STALE]
     rho_l, delta, hk, age = L.lane[RHO], L.lane[DELTA], L.lane[H_K], L.lane[RHO_AGE]
+    dmax, qmax, bchg, bmax = L.lane[T0], L.lane[T1], L.lane[T2], L.lane[T3]
+    going = L.lane[GOING]
     evals = L.evals
+    c0 = 4.0 / (h * h)
+    c4 = 4.0 / h
+    hh = 0.5 * h
+    tol = cfg.tol_q
+    ctol = cfg.coupling_tol
     predict(sy, L, W, h, extrapolate)
     for p in range(W):
         conv[p] = not act[p]
@@ -182,26 +201,27 @@ def solve_step(sy, ice, cfg, L, W, h, t_new, force_refresh, extrapolate, status)
         refresh[p] = act[p] and (refresh[p] or force_refresh or hk[p] != h)
     iters = 0
     formed = 0
-    dmax, qmax, bchg, bmax = L.lane[T0], L.lane[T1], L.lane[T2], L.lane[T3]
-    going = L.lane[GOING]
     for it in range(cfg.max_iter):
         iters = it + 1
-        newmark_rates(sy, L, h, W)
         residual(sy, ice, L, W, h, t_new)
         # a lane whose matrix is formed in this iteration may not accept its state in it
         any_refresh = False
         for p in range(W):
-            stale[p] = refresh[p] and not conv[p]
-            any_refresh = any_refresh or stale[p]
+            st = refresh[p] and not conv[p]
+            stale[p] = st
+            any_refresh = any_refresh or st
         if any_refresh:
             formed += 1
             refresh_matrix(sy, ice, L, W, h, t_new, staggered)
             for p in range(W):
                 refresh[p] = False
-        # dq = -K^-1 r on the free coordinates of the lanes still iterating (weight 1) and 0 on the
-        # others (weight 0: a product, not a condition, so that the loops vectorise)
+        # dq = -K^-1 r on the free coordinates of the lanes still iterating (weight 1), 0 elsewhere
         for p in range(W):
             going[p] = 0.0 if conv[p] else 1.0
+            dmax[p] = 0.0
+            qmax[p] = 0.0
+            bchg[p] = 0.0
+            bmax[p] = 0.0
         for i in range(n):
             dq, r = C[DQ, i], C[R, i]
             if fixed[i]:
@@ -211,67 +231,58 @@ def solve_step(sy, ice, cfg, L, W, h, t_new, force_refresh, extrapolate, status)
                 for p in range(W):
                     dq[p] = -r[p] * going[p]
         lu_solve(L.K, C[DQ], n, W, nt if staggered else 0)
-        # increment size, largest angle, inclination change and largest inclination of each lane
-        for p in range(W):
-            dmax[p] = 0.0
-            qmax[p] = 0.0
-            bchg[p] = 0.0
-            bmax[p] = 0.0
+        # apply the increments (zero on lanes that had converged), with v and a by the Newmark rule;
+        # the size of the increment, the largest angle and the inclinations' change per lane
         for i in range(n):
-            dq, q = C[DQ, i], C[Q, i]
-            if isbeta[i]:
+            q, v, a, qn, vn, an = C[Q, i], C[V, i], C[A, i], C[QN, i], C[VN, i], C[AN, i]
+            dq, dl = C[DQ, i], C[DLAST, i]
+            if fixed[i]:
                 for p in range(W):
-                    d = abs(dq[p])
-                    dmax[p] = max(dmax[p], d)
-                    qmax[p] = max(qmax[p], abs(q[p]))
-                    bchg[p] = max(bchg[p], d)
-                    bmax[p] = max(bmax[p], abs(q[p]))
-            else:
-                for p in range(W):
-                    dmax[p] = max(dmax[p], abs(dq[p]))
-                    qmax[p] = max(qmax[p], abs(q[p]))
+                    dl[p] = 0.0
+                continue
+            beta_row = isbeta[i]
+            for p in range(W):
+                d = dq[p]
+                qi = q[p] + d
+                ai = c0 * (qi - qn[p]) - c4 * vn[p] - an[p]
+                q[p] = qi
+                a[p] = ai
+                v[p] = vn[p] + hh * (an[p] + ai)
+                dl[p] = d
+                ad = abs(d)
+                dmax[p] = max(dmax[p], ad)
+                qmax[p] = max(qmax[p], abs(qi))
+                if beta_row:
+                    bchg[p] = max(bchg[p], ad)
+                    bmax[p] = max(bmax[p], abs(qi))
+        # per-lane decision: accept when the estimated error of the new state is at most tol_q (or
+        # the increment is at round-off level), not after a matrix refresh in this iteration, and
+        # after one pass only where the matrix is known to be nearly exact (module docstring)
+        one_pass = it == 0
         all_done = True
         for p in range(W):
-            if conv[p]:
-                continue
-            evals[p] += 1
+            g = going[p] != 0.0
             d = dmax[p]
-            if not np.isfinite(d):
-                status[p] = ST_NEWTON
-                conv[p] = True
-                continue
-            if it > 0:
-                rho = d / delta[p] if delta[p] > 0.0 else 0.0
-                may = True
-            else:
-                rho = RHO_SAFETY * rho_l[p]
-                may = rho_l[p] <= RHO_ONE_PASS and age[p] < MEASURE_EVERY
-            delta[p] = d
+            finite = d <= 1e300
+            rho_meas = d / delta[p] if delta[p] > 0.0 else 0.0
+            rho = RHO_SAFETY * rho_l[p] if one_pass else rho_meas
+            may = (not one_pass) or ((rho_l[p] <= RHO_ONE_PASS) and (age[p] < MEASURE_EVERY))
             err = d * rho / (1.0 - rho) if rho < 1.0 else np.inf
             roundoff = d <= ULP_FLOOR * (1.0 + qmax[p])
-            ok = (roundoff or err <= cfg.tol_q) and may and not stale[p]
-            ok = ok and it + 1 >= cfg.min_iter
-            if staggered:
-                ok = ok and bchg[p] <= cfg.coupling_tol * bmax[p] + 1e-15
-            if it > 0:
-                rho_l[p] = rho
-                age[p] = 0.0
-                # a poor contraction above round-off: form the matrix again at this iterate
-                if rho > 0.5 and not roundoff:
-                    refresh[p] = True
-            if ok:
-                conv[p] = True
-            else:
-                all_done = False
-        # apply the increments (zero for the lanes that had converged before this iteration)
-        for i in range(n):
-            q, dq, dl = C[Q, i], C[DQ, i], C[DLAST, i]
-            for p in range(W):
-                q[p] += dq[p]
-                dl[p] = dq[p]
+            ok = (roundoff or err <= tol) and may and (not stale[p]) and (it + 1 >= cfg.min_iter)
+            ok = ok and ((not staggered) or bchg[p] <= ctol * bmax[p] + 1e-15)
+            ok = ok or not finite
+            status[p] = ST_NEWTON if (g and not finite and status[p] == ST_OK) else status[p]
+            evals[p] += 1 if g else 0
+            delta[p] = d if g else delta[p]
+            measured = g and not one_pass
+            rho_l[p] = rho_meas if measured else rho_l[p]
+            age[p] = 0.0 if measured else age[p]
+            refresh[p] = refresh[p] or (measured and rho_meas > 0.5 and not roundoff and finite)
+            conv[p] = conv[p] or (g and ok)
+            all_done = all_done and conv[p]
         if all_done:
             break
-    newmark_rates(sy, L, h, W)
     for p in range(W):
         if act[p] and not conv[p] and status[p] == ST_OK:
             status[p] = ST_COUPLING if staggered else ST_NEWTON

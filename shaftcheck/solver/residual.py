@@ -103,7 +103,7 @@ from shaftcheck.solver.records import (
 )
 
 # _nrt=False: no reference counting of the (many) array views; the kernels allocate nothing
-_jit = njit(cache=True, error_model="numpy", nogil=True, _nrt=False)
+_jit = njit(cache=True, error_model="numpy", nogil=True, _nrt=False, fastmath={"contract"})
 
 
 @_jit
@@ -132,24 +132,23 @@ def newmark_rates(sy, L, h, W):
 
 @_jit
 def kinematics(sy, L, W):
-    """Forward sweep: body angles, speeds, accelerations; joint coefficients; spider torques.
+    """Forward sweep: body angles, speeds, accelerations and the joint coefficients; each body's own
+    torque J alpha + c_abs omega (spiders add theirs to their input body's).
 
-    Clears the body torques and the residual and adds the spider torques to them (the rest of the
-    residual is added by ``residual``)."""
+    Clears the inclination rows of the residual (the spiders add to them); the torsional rows are
+    assigned by the projection in ``residual``."""
     B = L.body
     C = L.coord
     nb = sy.body_i.shape[0]
-    for b in range(nb):
-        tb = B[TAU, b]
-        for p in range(W):
-            tb[p] = 0.0
-    for i in range(C.shape[1]):
+    for i in range(sy.n_torsional, C.shape[1]):
         ri = C[R, i]
         for p in range(W):
             ri[p] = 0.0
     for b in range(nb):
         kind = sy.body_i[b, B_KIND]
-        thb, omb, alb = B[TH, b], B[OM, b], B[AL, b]
+        J = sy.body_f[b, B_J]
+        ca = sy.body_f[b, B_CABS]
+        thb, omb, alb, tb = B[TH, b], B[OM, b], B[AL, b], B[TAU, b]
         if kind == KIND_INDEPENDENT:
             c = sy.body_i[b, B_COORD]
             q, v, a = C[Q, c], C[V, c], C[A, c]
@@ -157,20 +156,26 @@ def kinematics(sy, L, W):
                 thb[p] = q[p]
                 omb[p] = v[p]
                 alb[p] = a[p]
+                tb[p] = J * a[p] + ca * v[p]
         elif kind == KIND_GEAR:
             s = sy.body_i[b, B_SRC]
             ratio = sy.body_f[b, B_RATIO]
             ths, oms, als = B[TH, s], B[OM, s], B[AL, s]
             for p in range(W):
                 thb[p] = ths[p] / ratio
-                omb[p] = oms[p] / ratio
-                alb[p] = als[p] / ratio
+                om = oms[p] / ratio
+                al = als[p] / ratio
+                omb[p] = om
+                alb[p] = al
+                tb[p] = J * al + ca * om
         else:
             j = sy.body_i[b, B_JOINT]
             if sy.joint_i[j, J_BCOORD] < 0:
                 _cardan_held(sy, L, W, b, j)
             else:
                 _cardan_moving(sy, L, W, b, j)
+            for p in range(W):
+                tb[p] = J * alb[p] + ca * omb[p]
 
 
 @_jit
@@ -316,12 +321,6 @@ def residual(sy, ice, L, W, h, t):
     B = L.body
     C = L.coord
     nb = sy.body_i.shape[0]
-    for b in range(nb):
-        J = sy.body_f[b, B_J]
-        ca = sy.body_f[b, B_CABS]
-        tb, alb, omb = B[TAU, b], B[AL, b], B[OM, b]
-        for p in range(W):
-            tb[p] += J * alb[p] + ca * omb[p]
     for e in range(sy.spring_i.shape[0]):
         ba = sy.spring_i[e, 0]
         bb = sy.spring_i[e, 1]
@@ -343,25 +342,16 @@ def residual(sy, ice, L, W, h, t):
         rr, qq, vv, aa = C[R, bc], C[Q, bc], C[V, bc], C[A, bc]
         for p in range(W):
             rr[p] += Jb * aa[p] + cb * vv[p] + kb * (qq[p] - rest)
-    Cg = sy.global_damping
-    for i in range(Cg.shape[0]):
-        ri = C[R, i]
-        for jj in range(Cg.shape[1]):
-            cij = Cg[i, jj]
-            if cij != 0.0:
-                vj = C[V, jj]
-                for p in range(W):
-                    ri[p] += cij * vj[p]
     _motor(sy, L, W, h)
     _propeller(sy, ice, L, W, t)
-    # reverse sweep: generalized forces
+    # reverse sweep: generalized forces (a torsional coordinate belongs to exactly one body)
     for b in range(nb - 1, -1, -1):
         kind = sy.body_i[b, B_KIND]
         tb = B[TAU, b]
         if kind == KIND_INDEPENDENT:
             rc = C[R, sy.body_i[b, B_COORD]]
             for p in range(W):
-                rc[p] += tb[p]
+                rc[p] = tb[p]
         elif kind == KIND_GEAR:
             ts = B[TAU, sy.body_i[b, B_SRC]]
             ratio = sy.body_f[b, B_RATIO]
@@ -378,6 +368,16 @@ def residual(sy, ice, L, W, h, t):
                 rb, jG = C[R, bc], L.joint[JG, j]
                 for p in range(W):
                     rb[p] += jG[p] * tb[p]
+    # global (modal or Rayleigh) damping on the torsional coordinates
+    Cg = sy.global_damping
+    for i in range(Cg.shape[0]):
+        ri = C[R, i]
+        for jj in range(Cg.shape[1]):
+            cij = Cg[i, jj]
+            if cij != 0.0:
+                vj = C[V, jj]
+                for p in range(W):
+                    ri[p] += cij * vj[p]
 
 
 @_jit

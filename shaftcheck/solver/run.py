@@ -55,7 +55,7 @@ class SolverSettings:
     dt: float
     coupling: str = "staggered"  # or 'monolithic'
     coupling_tol: float = 1e-9
-    tol_q: float = 1e-15  # rad
+    tol_q: float = 1e-14  # rad
     tol_r: float = 1e-8  # relative residual of the static equilibrium
     torque_scale: float = 1e4  # N*m
     max_newton: int = 25
@@ -64,8 +64,8 @@ class SolverSettings:
     tail_revolutions: float = 1.0
     min_prop_speed: float = 0.0  # rad/s; at or below it the propeller counts as stalled
     extrema: str = "hermite"  # or 'steps'
-    refresh_every: int = 0
-    rho_refresh: float = 1e-3
+    refresh_every: int = 8
+    rho_refresh: float = 0.05
     min_iter: int = 1
 
     def coupling_code(self) -> int:
