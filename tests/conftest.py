@@ -2,14 +2,48 @@
 
 from __future__ import annotations
 
+import importlib.abc
+import importlib.util
+import sys
 from pathlib import Path
 
 import pytest
 
 from shaftcheck.resources import examples_dir
 
+# what WeasyPrint does on a machine without Pango (weasyprint/text/ffi.py, cffi's dlopen): a banner on
+# stdout, then the OSError of the first library it cannot load
+WEASYPRINT_BANNER = (
+    "\n-----\n\nWeasyPrint could not import some external libraries. Please carefully follow the "
+    "installation steps before reporting an issue:\n...\n\n-----\n"
+)
+NO_GOBJECT = (
+    "cannot load library 'libgobject-2.0-0': libgobject-2.0-0: cannot open shared object file: No such "
+    "file or directory.  Additionally, ctypes.util.find_library() did not manage to locate a library "
+    "called 'libgobject-2.0-0'"
+)
+
+
+class _WeasyPrintWithoutPango(importlib.abc.MetaPathFinder, importlib.abc.Loader):
+    def find_spec(self, name, path=None, target=None):
+        return importlib.util.spec_from_loader(name, self) if name == "weasyprint" else None
+
+    def create_module(self, spec):
+        return None
+
+    def exec_module(self, module):
+        print(WEASYPRINT_BANNER)
+        raise OSError(NO_GOBJECT)
+
 
 @pytest.fixture(scope="session")
 def examples() -> Path:
     """The directory holding the example specs (examples/*.yaml)."""
     return examples_dir()
+
+
+@pytest.fixture
+def no_pango(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``import weasyprint`` fails as it does on a machine without the Pango/GObject libraries."""
+    monkeypatch.delitem(sys.modules, "weasyprint", raising=False)
+    monkeypatch.setattr(sys, "meta_path", [_WeasyPrintWithoutPango(), *sys.meta_path])

@@ -23,7 +23,7 @@ import pytest
 from typer.testing import CliRunner
 
 from shaftcheck.cli import app
-from shaftcheck.report import ReportError, draw, render, render_html
+from shaftcheck.report import MissingLibraryError, ReportError, draw, render, render_html
 from shaftcheck.report.context import SECTIONS, DossierBuilder, build_context, resolve_date, torque_allowables
 from shaftcheck.report.draw import FigureDrawer, FigureJob, job_key
 from shaftcheck.report.fmt import knm, num, pct
@@ -413,6 +413,44 @@ def test_cli_report_malformed_content_exits_2(doc, tmp_path):
     r = CliRunner().invoke(app, ["report", str(path), "--format", "html"])
     output = " ".join(r.output.split())
     assert r.exit_code == 2 and "malformed" in output and "Traceback" not in output
+
+
+PANGO_PACKAGES = "apt-get install libpango-1.0-0 libpangoft2-1.0-0 libharfbuzz0b fonts-dejavu-core"
+
+
+def test_without_pango_the_html_is_written_and_the_error_names_the_packages(doc, tmp_path, no_pango):
+    # issue 17 item 2: WeasyPrint's OSError at import becomes a MissingLibraryError (a ReportError)
+    with pytest.raises(MissingLibraryError) as err:
+        render(light(doc), tmp_path, ("pdf", "html"), environ=EPOCH, workers=1)
+    message = str(err.value)
+    assert "cannot load library 'libgobject-2.0-0'" in message and "find_library" not in message
+    assert PANGO_PACKAGES in message and "brew install pango" in message and "--format html" in message
+    assert err.value.written == {"html": tmp_path / "report.html"} and (tmp_path / "report.html").is_file()
+    assert not (tmp_path / "report.pdf").exists()
+    assert isinstance(err.value.__cause__, OSError)
+
+
+def test_cli_report_without_pango_exits_2_with_what_to_install(doc, tmp_path, no_pango):
+    path = tmp_path / "results.json"
+    path.write_text(json.dumps(light(doc)), encoding="utf-8")
+    out = tmp_path / "dossier"
+    r = CliRunner().invoke(app, ["report", str(path), "--out", str(out), "--no-cache"], env=EPOCH)
+    output = " ".join(r.output.split())  # rich wraps long lines
+    assert r.exit_code == 2, r.output
+    assert "Traceback" not in output and "WeasyPrint could not import" not in output
+    assert "cannot load library 'libgobject-2.0-0'" in output and PANGO_PACKAGES in output
+    assert "--format html" in output and "but no PDF" in output
+    assert f"Written:{out / 'report.html'}," in "".join(r.output.split())  # rich folds a long path
+    assert (out / "report.html").is_file() and not (out / "report.pdf").exists()
+    # --json: one JSON object on stdout (WeasyPrint's banner does not get there)
+    r = CliRunner().invoke(app, ["report", str(path), "--out", str(out), "--no-cache", "--json"], env=EPOCH)
+    assert r.exit_code == 2
+    info = json.loads(r.stdout)
+    assert info["ok"] is False and info["exit_code"] == 2 and PANGO_PACKAGES in info["error"]
+    assert info["files"] == {"html": str(out / "report.html")}
+    # the HTML dossier needs no Pango
+    r = CliRunner().invoke(app, ["report", str(path), "--out", str(out), "--no-cache", "--format", "html"])
+    assert r.exit_code == 0, r.output
 
 
 def test_failed_grid_points_are_listed_with_phase_and_time(doc, figure_cache):

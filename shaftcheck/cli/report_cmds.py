@@ -53,10 +53,12 @@ def report_command(
     """Re-render the dossier from saved results (no analysis is run).
 
     Writes report.pdf and/or report.html into --out. Exit 0 when written; 2 when RESULTS is missing,
-    not JSON or not a shaftcheck results document, or a format is unknown. Figures unchanged since
-    they were drawn into the figure cache (the result cache of 'shaftcheck run') are not drawn again.
+    not JSON or not a shaftcheck results document, a format is unknown, or the PDF cannot be printed
+    on this machine (WeasyPrint needs the Pango libraries; --format html needs none). Figures
+    unchanged since they were drawn into the figure cache (the result cache of 'shaftcheck run') are
+    not drawn again.
     """
-    from shaftcheck.report import ReportError, render
+    from shaftcheck.report import MissingLibraryError, ReportError, render
     from shaftcheck.verdict import ResultsError, load_results
 
     wanted = _formats(formats, as_json)
@@ -70,6 +72,11 @@ def report_command(
         cache = None
     try:
         written = render(doc, target, wanted, cache_dir=cache)
+    except MissingLibraryError as exc:
+        # this machine lacks Pango, the results are fine: exit 2, as for an --out that cannot be written
+        # (a set-up problem; docs/verdict.md §8)
+        done = "".join(f". Written: {p}, but no PDF" for p in exc.written.values())
+        fail(f"{exc}{done}", Exit.BAD_INPUT, as_json, {"files": {k: str(v) for k, v in exc.written.items()}})
     except ReportError as exc:
         fail(f"{results}: {exc}", Exit.BAD_INPUT, as_json)
     except (KeyError, TypeError, ValueError, IndexError, AttributeError) as exc:

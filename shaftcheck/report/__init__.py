@@ -9,6 +9,22 @@ docs/dossier.md describes every section and where its numbers come from.
 
 from __future__ import annotations
 
-from shaftcheck.report.render import FORMATS, ReportError, check_document, html_to_pdf, render, render_html
+from shaftcheck.report.render import (
+    FORMATS,
+    MissingLibraryError,
+    ReportError,
+    check_document,
+    html_to_pdf,
+    render,
+    render_html,
+)
 
-__all__ = ["FORMATS", "ReportError", "check_document", "html_to_pdf", "render", "render_html"]
+__all__ = [
+    "FORMATS",
+    "MissingLibraryError",
+    "ReportError",
+    "check_document",
+    "html_to_pdf",
+    "render",
+    "render_html",
+]

@@ -22,6 +22,8 @@ Writes are atomic (:mod:`shaftcheck.atomic`): an interrupted render leaves no co
 from __future__ import annotations
 
 import base64
+import contextlib
+import io
 import logging
 import os
 import re
@@ -50,6 +52,52 @@ _INLINE_FIGURE = re.compile(r'<div class="svgwrap">(<svg\b.*?</svg>)</div>', re.
 
 class ReportError(ValueError):
     """The document cannot be rendered (not a results document, unknown format)."""
+
+
+# the system packages that WeasyPrint loads (README, "Install"; .ci/run installs the same)
+PDF_LIBRARIES_DEBIAN = "libpango-1.0-0 libpangoft2-1.0-0 libharfbuzz0b fonts-dejavu-core"
+
+
+class MissingLibraryError(ReportError):
+    """WeasyPrint cannot load the system libraries it prints the PDF with (Pango, GObject, HarfBuzz,
+    fontconfig): the PDF cannot be made on this machine. The HTML needs none of them.
+
+    ``written`` maps the formats already written (the HTML, when it was asked for) to their paths."""
+
+    def __init__(self, reason: str, written: Mapping[str, Path] | None = None):
+        self.reason = reason
+        self.written: dict[str, Path] = dict(written or {})
+        super().__init__(
+            f"the PDF dossier cannot be printed: WeasyPrint cannot load the system libraries it needs "
+            f"({reason}). Install Pango: on Debian or Ubuntu 'apt-get install {PDF_LIBRARIES_DEBIAN}', "
+            "on Fedora 'dnf install pango', on macOS 'brew install pango'. "
+            "The HTML dossier needs none of them: --format html"
+        )
+
+
+def _library_reason(exc: OSError) -> str:
+    """What WeasyPrint could not load, short: "cannot load library 'libgobject-2.0-0'" (cffi's message
+    goes on about ctypes.util.find_library), else the error's own text."""
+    text = str(exc)
+    m = re.search(r"cannot load library '([^']+)'", text)
+    return f"cannot load library '{m.group(1)}'" if m else (text or type(exc).__name__)
+
+
+def _import_weasyprint() -> Any:
+    """``import weasyprint``, with a MissingLibraryError when its system libraries are missing.
+
+    WeasyPrint loads Pango & co. with cffi when it is imported; when one is missing it prints a banner
+    to stdout (which would corrupt ``--json`` output) and raises OSError ("cannot load library
+    'libgobject-2.0-0': ..."). The banner is dropped; the error names what to install."""
+    with warnings.catch_warnings():
+        # WeasyPrint warns once that a future version will need HarfBuzz-Subset; not the reader's concern
+        warnings.simplefilter("ignore", DeprecationWarning)
+        try:
+            with contextlib.redirect_stdout(io.StringIO()):
+                import weasyprint
+        except OSError as exc:
+            raise MissingLibraryError(_library_reason(exc)) from exc
+    return weasyprint
 
 
 def check_document(doc: Any) -> None:
@@ -131,13 +179,13 @@ def pdf_source(html: str) -> str:
 
 
 def html_to_pdf(html: str) -> bytes:
-    """Print the dossier HTML to PDF bytes with WeasyPrint (the print stylesheet sets A4, header, pages)."""
-    html = pdf_source(html)
-    with warnings.catch_warnings():
-        # WeasyPrint warns once that a future version will need HarfBuzz-Subset; not the reader's concern
-        warnings.simplefilter("ignore", DeprecationWarning)
-        import weasyprint
+    """Print the dossier HTML to PDF bytes with WeasyPrint (the print stylesheet sets A4, header, pages).
 
+    Raises MissingLibraryError when WeasyPrint cannot load Pango or the other system libraries."""
+    html = pdf_source(html)
+    weasyprint = _import_weasyprint()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
         logging.getLogger("weasyprint").setLevel(logging.ERROR)
         logging.getLogger("fontTools").setLevel(logging.ERROR)
         return weasyprint.HTML(string=html, base_url=None).write_pdf()
@@ -193,6 +241,8 @@ def render(
     Raises
     ------
     ReportError : not a results document, or an unknown format.
+    MissingLibraryError : (a ReportError) the PDF was asked for and WeasyPrint cannot load Pango; the
+        HTML, when asked for, is written first (the error's ``written``).
     """
     wanted = _formats(formats)
     check_document(doc)
@@ -209,6 +259,11 @@ def render(
         written["html"] = path
     if "pdf" in wanted:
         path = out / FILE_NAMES["pdf"]
-        write_bytes(path, html_to_pdf(html))
+        try:
+            pdf = html_to_pdf(html)
+        except MissingLibraryError as exc:
+            exc.written.update(written)  # the HTML is written all the same
+            raise
+        write_bytes(path, pdf)
         written["pdf"] = path
     return {k: written[k] for k in FORMATS if k in written}
