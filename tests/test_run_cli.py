@@ -244,3 +244,29 @@ def test_dossier_rendering_is_optional(tmp_path, monkeypatch):
     monkeypatch.setattr(report, "render", broken, raising=False)
     written, note = run_cmds._render_dossier(doc, tmp_path, ["pdf"])
     assert written == [] and "RuntimeError: no fonts" in note
+
+
+def test_run_without_pango_keeps_the_verdict_exit_code_and_the_html(tmp_path, no_pango):
+    # issue 17 item 2, docs/verdict.md §8: a dossier that cannot be rendered does not change the exit
+    # code (here 1, not compliant); the note names the packages, and the HTML is written all the same
+    def edit(d: dict) -> None:
+        element(d, "elastic coupling")["T_Kmax"] = "40 kN*m"
+
+    spec, out = spec_file(tmp_path, edit=edit), tmp_path / "out"
+    args = ("run", spec, "--out", out, "--executor", "serial", "--format", "pdf,html,json")
+    r = run(*args)
+    output = " ".join(r.output.split())  # rich wraps long lines
+    assert r.exit_code == 1, r.output
+    assert "Traceback" not in output and "WeasyPrint could not import" not in output
+    assert "note: the PDF dossier cannot be printed" in output and "cannot load library" in output
+    assert "apt-get install libpango-1.0-0 libpangoft2-1.0-0 libharfbuzz0b fonts-dejavu-core" in output
+    assert "--format pdf" in output and "NOT COMPLIANT (exit 1)" in output
+    assert (out / "report.html").is_file() and (out / "results.json").is_file()
+    assert not (out / "report.pdf").exists()
+    # --json (the scan and the figures now come from the cache): stdout is the summary alone
+    r = run(*args, "--json")
+    assert r.exit_code == 1, r.output
+    summary = json.loads(r.stdout)
+    assert summary["exit_code"] == 1 and "libpango-1.0-0" in summary["dossier_note"]
+    assert str(out / "report.html") in summary["written"]
+    assert not any(w.endswith("report.pdf") for w in summary["written"])

@@ -14,6 +14,7 @@ import errno
 import inspect
 import math
 import os
+import shlex
 import shutil
 import sys
 import tempfile
@@ -162,14 +163,21 @@ def _json_summary(
 
 
 def _render_dossier(
-    doc: dict[str, Any], out: Path, formats: list[str], cache: Path | None = None
+    doc: dict[str, Any],
+    out: Path,
+    formats: list[str],
+    cache: Path | None = None,
+    results: Path | None = None,
 ) -> tuple[list[str], str | None]:
     """Render the dossier with ``shaftcheck.report.render`` if this version has it (figures drawn
     through the figure cache in ``cache``, the run's result cache directory, when there is one).
 
     A renderer failure is a note (the verdict stands), except a failure to write a file into ``out``
     (an OSError naming a file there, or a full disk: the caller reports it, exit 3) and Ctrl-C,
-    including a KeyboardInterrupt carried by another exception: those propagate."""
+    including a KeyboardInterrupt carried by another exception: those propagate. When the PDF cannot be
+    printed on this machine (no Pango: ``shaftcheck.report.MissingLibraryError``) the HTML written
+    before is kept, and the note says what to install and how to print the PDF later from ``results``
+    (where results.json will be)."""
     wanted = [f for f in formats if f in ("pdf", "html")]
     if not wanted:
         return [], None
@@ -185,6 +193,16 @@ def _render_dossier(
     except Exception as exc:  # the verdict stands; the dossier failure is reported
         if _carries_interrupt(exc) or (isinstance(exc, OSError) and _is_write_failure(exc, out)):
             raise
+        if isinstance(exc, getattr(report, "MissingLibraryError", ())):
+            # no Pango on this machine: the HTML (written first) is kept, and the PDF can be made later
+            # from the saved results, without running the analysis again
+            kept = [str(w) for w in exc.written.values()]
+            where = shlex.quote(str(results)) if results is not None else "results.json"
+            return kept, (
+                f"{exc}. The verdict does not depend on the dossier. Once Pango is installed, this prints "
+                f"the PDF from the saved results without running the analysis again: shaftcheck report "
+                f"{where} --format pdf"
+            )
         return [], f"dossier not rendered: {type(exc).__name__}: {exc}"
     if isinstance(written, dict):
         return [str(w) for w in written.values()], None
@@ -327,7 +345,7 @@ def _write_outputs(
             write_junit(doc, staging / "junit.xml")
             names.insert(0, "junit.xml")
         target = None  # the dossier: the error names its file
-        dossier, note = _render_dossier(doc, staging, fmts, cache)
+        dossier, note = _render_dossier(doc, staging, fmts, cache, out / "results.json")
         kept_elsewhere = []
         for w in dossier:
             if Path(w).parent == staging:
