@@ -107,13 +107,12 @@ def test_stage_does_not_import_higher_stages(stage):
     assert not bad, "\n".join(bad)
 
 
-def test_solver_kernel_imports_only_numpy_numba_and_joint_math():
-    for name in ("dynamics.py", "newmark.py", "system.py"):
+def test_solver_kernel_imports_only_numpy_numba_and_its_own_modules():
+    """The compiled kernels see arrays and named records only (no spec, model, rules or files)."""
+    kernel = ("lanemath.py", "linalg.py", "march.py", "newton.py", "records.py", "residual.py", "system.py")
+    allowed = {f"shaftcheck.solver.{name[:-3]}" for name in kernel} | {"shaftcheck.solver"}
+    for name in kernel:
         mods = {m for m in _imports(PKG / "solver" / name) if m.startswith("shaftcheck")}
-        assert mods <= {
-            "shaftcheck.model",
-            "shaftcheck.model.joints",
-            "shaftcheck.solver",
-            "shaftcheck.solver.dynamics",
-            "shaftcheck.solver.system",
-        }, mods
+        assert mods <= allowed, (name, mods)
+        third = {m.split(".")[0] for m in _imports(PKG / "solver" / name)} - {"shaftcheck", "__future__"}
+        assert third <= {"numpy", "numba", "math", "typing", "dataclasses"}, (name, third)

@@ -9,20 +9,17 @@ import math
 
 import numpy as np
 import pytest
+import reference_dynamics as ref
 from scipy.integrate import solve_ivp
 from solver_models import RPM, chain_line, joint_chain_line, joint_line
 
 from shaftcheck.model.compiled import system_arrays
-from shaftcheck.solver.dynamics import assemble, kinetic_energy, mass_matrix, potential_energy
-from shaftcheck.solver.run import march
+from shaftcheck.solver import records as rc
+from shaftcheck.solver.residual import residual as kernel_residual
+from shaftcheck.solver.run import _ice_record, _lanes, march
 from shaftcheck.solver.system import IceInput
 
 NO_ICE = IceInput.none()
-
-
-def _rest(sa, q, v, a=None, tangent=False):
-    a = np.zeros_like(q) if a is None else a
-    return assemble(q, v, a, *sa.args(), NO_ICE.stacked(), 1.0, False, 0.0, 0.0, 0.0, 0.0, 0.0, tangent)
 
 
 def _state4():
@@ -31,57 +28,88 @@ def _state4():
     return q, v
 
 
+def _kernel(sa, q, v, a, z=0.0, ice=None, th_p0=0.0):
+    """The kernel's residual of one state (lane 0; the controller state z, no step)."""
+    L = _lanes(sa, 1)
+    L.coord[rc.Q, :, 0] = q
+    L.coord[rc.V, :, 0] = v
+    L.coord[rc.A, :, 0] = a
+    L.lane[rc.ZN, 0] = z
+    L.lane[rc.TH_P0, 0] = th_p0
+    L.lane[rc.COS_C, 0] = math.cos(th_p0)
+    L.lane[rc.SIN_C, 0] = math.sin(th_p0)
+    kernel_residual(sa.record(), _ice_record(ice), L, 1, 0.0, 0.0)
+    return L.coord[rc.R, :, 0].copy()
+
+
 # ---------------------------------------------------------------------------------------------------
-# consistency of M(q), the Christoffel term and the Newton tangent (finite differences)
+# the kernel's residual (body-torque form, reverse projection) against the Lagrangian form with M(q)
+# and the Christoffel symbols of M (tests/reference_dynamics.py)
 
 
-def test_velocity_term_equals_christoffel_symbols_of_mass_matrix():
-    """h_i = sum_jk (dM_ij/dq_k - 1/2 dM_jk/dq_i) v_j v_k with dM/dq by central differences of M(q)."""
-    sa = system_arrays(joint_line())
-    q, v = _state4()
-    n = q.size
-    eps = 1e-6
-    dM = np.zeros((n, n, n))  # dM[:, :, k] = dM/dq_k
-    for k in range(n):
-        e = np.zeros(n)
-        e[k] = eps
-        dM[:, :, k] = (mass_matrix(q + e, *sa.args()[:4]) - mass_matrix(q - e, *sa.args()[:4])) / (2 * eps)
-    h_fd = np.einsum("ijk,j,k->i", dM, v, v) - 0.5 * np.einsum("jki,j,k->i", dM, v, v)
-    # rest = h + f - Q; springs and loads are velocity-free here except the dampers (c = 0 in this model)
-    _, rest_v, *_ = _rest(sa, q, v)
-    _, rest_0, *_ = _rest(sa, q, np.zeros(n))
-    h = rest_v - rest_0
-    assert np.allclose(h, h_fd, rtol=1e-6, atol=1e-6 * np.abs(h_fd).max())
+@pytest.mark.parametrize(
+    "model",
+    [
+        dict(),
+        dict(c1=2e3, c2=1e3, c_beta=5e3, q0=2e5),
+        dict(control="speed", kp=2e5, ki=4e5, q0=3e4, c1=1e3),
+        dict(dynamic=False, spider=(3.0, 1.0, 5.0)),
+    ],
+)
+def test_kernel_residual_equals_the_lagrangian_form(model):
+    """Random states of the theory.md 3.5 joint model (moving or held beta, spiders, dampers, PI)."""
+    sa = system_arrays(joint_line(**model)).with_loads(t_ff=1e4)
+    rng = np.random.default_rng(7)
+    n = sa.n
+    for _ in range(4):
+        nt = n - 1 if model.get("dynamic", True) else n  # torsional coordinates
+        q = np.concatenate([rng.uniform(-3.0, 3.0, nt), [rng.uniform(0.05, 0.2)]])[:n]
+        v = np.concatenate([rng.uniform(15.0, 25.0, nt), [rng.uniform(-0.5, 0.5)]])[:n]
+        a = rng.uniform(-500.0, 500.0, n)
+        z = float(rng.uniform(-1e-3, 1e-3))
+        expected = ref.residual(sa, q, v, a, z=z)
+        got = _kernel(sa, q, v, a, z=z)
+        scale = np.abs(ref.mass_matrix(sa, q) @ a).max()
+        np.testing.assert_allclose(got, expected, rtol=0, atol=2e-8 * scale)
 
 
-def test_newton_tangent_matches_finite_differences():
-    """Cv = d rest/dv exactly; Kq = d(M a + rest)/dq up to the omitted dh/dq (checked separately small)."""
-    sa = system_arrays(joint_line(c1=2e3, c2=1e3, c_beta=5e3, q0=2e5))
+def test_kernel_residual_of_the_main_example_with_ice_equals_the_lagrangian_form(examples):
+    """Two joints (one moving), spiders, elastic coupling, PI with torque limit, ice torque and the ice
+    bending moment on the moving inclination."""
+    from shaftcheck.model import build_model
+    from shaftcheck.spec import load_spec
+
+    line = build_model(load_spec(examples / "polar_tug.yaml"))
+    sa = system_arrays(line).with_loads(w_ref=55.0, t_ff=6e3, q0=7.64e3, w0=78.54)
+    n = sa.n
+    rng = np.random.default_rng(3)
+    phi = np.linspace(0.0, 6 * math.pi, 2001)
+    torque = 2e4 * np.clip(np.sin(4 * phi), 0.0, None)
+    ice = IceInput(phi[1] - phi[0], torque, 0.4 * torque, -0.3 * torque)
+    for _ in range(4):
+        q = np.concatenate([rng.uniform(-2.0, 2.0, n - 1), [rng.uniform(0.06, 0.12)]])
+        v = np.concatenate([rng.uniform(50.0, 60.0, n - 1), [rng.uniform(-0.3, 0.3)]])
+        a = rng.uniform(-300.0, 300.0, n)
+        th_p0 = float(q[line.body_coordinate(line.propeller.body)] - rng.uniform(0.1, 5.0))
+        expected = ref.residual(sa, q, v, a, z=1e-4, ice=ice, th_p0=th_p0)
+        got = _kernel(sa, q, v, a, z=1e-4, ice=ice, th_p0=th_p0)
+        scale = max(np.abs(ref.mass_matrix(sa, q) @ a).max(), 2e4)
+        np.testing.assert_allclose(got, expected, rtol=0, atol=2e-8 * scale)
+
+
+def test_kernel_mass_matrix_is_the_residuals_exact_coefficient_of_acceleration():
+    """r is linear in a: the kernel's r(a + e_j) - r(a) equals column j of M(q) of the reference."""
+    sa = system_arrays(joint_line(c1=2e3))
     q, v = _state4()
     a = np.array([3.0, -20.0, 15.0, 1.0])
-    n = q.size
-    M, _, Kq, Cv, *_ = _rest(sa, q, v, a, tangent=True)
-    eps = 1e-6
-    Cv_fd = np.zeros((n, n))
-    Kq_fd = np.zeros((n, n))
-    Kq_noh = np.zeros((n, n))
-    for k in range(n):
-        e = np.zeros(n)
-        e[k] = eps
-        Cv_fd[:, k] = (_rest(sa, q, v + e, a)[1] - _rest(sa, q, v - e, a)[1]) / (2 * eps)
-        rp = mass_matrix(q + e, *sa.args()[:4]) @ a + _rest(sa, q + e, v, a)[1]
-        rm = mass_matrix(q - e, *sa.args()[:4]) @ a + _rest(sa, q - e, v, a)[1]
-        Kq_fd[:, k] = (rp - rm) / (2 * eps)
-        # the same derivative at zero velocity has no dh/dq contribution
-        rp0 = mass_matrix(q + e, *sa.args()[:4]) @ a + _rest(sa, q + e, np.zeros(n), a)[1]
-        rm0 = mass_matrix(q - e, *sa.args()[:4]) @ a + _rest(sa, q - e, np.zeros(n), a)[1]
-        Kq_noh[:, k] = (rp0 - rm0) / (2 * eps)
-    assert np.allclose(Cv, Cv_fd, rtol=1e-6, atol=1e-6 * np.abs(Cv_fd).max())
-    _, _, Kq0, *_ = _rest(sa, q, np.zeros(n), a, tangent=True)
-    assert np.allclose(Kq0, Kq_noh, rtol=1e-6, atol=1e-6 * np.abs(Kq_noh).max())
-    # what Kq leaves out (dh/dq) is tiny against the Newmark inertia term 4 M / dt^2 at dt = 1e-4
-    omitted = np.abs(Kq_fd - Kq).max()
-    assert omitted < 1e-6 * np.abs(4 * M / 1e-8).max()
+    M = ref.mass_matrix(sa, q)
+    base = _kernel(sa, q, v, a)
+    for j in range(q.size):
+        e = np.zeros(q.size)
+        e[j] = 1.0
+        np.testing.assert_allclose(
+            _kernel(sa, q, v, a + e) - base, M[:, j], rtol=1e-7, atol=1e-9 * np.abs(M).max()
+        )
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -217,10 +245,15 @@ def test_V12_half_sine_shock_spectrum(td_over_T, Rd):
 
 
 def test_V13_two_dof_half_sine_modal_superposition():
-    """Free-free 2-inertia line, half-sine torque on the propeller: exact modal solution."""
+    """Free-free 2-inertia line, half-sine torque on the propeller: exact modal solution.
+
+    The torque follows time (``ice_time_speed``), as the closed form assumes (following the propeller
+    angle, the pulse would stretch with the speed drop, 4e-5 here), and the line spins slowly so that
+    the unwrapped angles (20 rad/s x 0.03 s) do not bury the 1e-5 rad twist in their rounding (at 2000
+    rad/s the angles reach 60 rad and the twist's round-off error alone is ~1e-4 of its amplitude)."""
     J1, J2, k = 1000.0, 500.0, 1e7
     F0, td = 200.0, 0.01
-    w_spin = 2000.0
+    w_spin = 20.0
     line = chain_line([J1, J2], [k], control="torque", speed=w_spin)
     sa = system_arrays(line).with_loads(q0=0.0, w0=w_spin)
     phi = np.linspace(0.0, w_spin * td, 40001)
@@ -229,7 +262,7 @@ def test_V13_two_dof_half_sine_modal_superposition():
     )
     dt = 2e-6
     nsteps = int(0.03 / dt)
-    hist, _ = march(sa, np.zeros(2), np.array([w_spin, w_spin]), dt, nsteps, ice=ice)
+    hist, _ = march(sa, np.zeros(2), np.array([w_spin, w_spin]), dt, nsteps, ice=ice, ice_time_speed=w_spin)
     # elastic mode: twist x = q1 - q2 obeys mu x'' + k x = F(t) * J1/(J1+J2), mu = J1 J2/(J1+J2)
     mu = J1 * J2 / (J1 + J2)
     wn = math.sqrt(k / mu)
@@ -243,7 +276,8 @@ def test_V13_two_dof_half_sine_modal_superposition():
     x_free = x_td * np.cos(wn * (t - td)) + v_td / wn * np.sin(wn * (t - td))
     x_exact = np.where(t <= td, x_forced, x_free)
     x_num = hist.q[:, 0] - hist.q[:, 1]
-    assert np.abs(x_num - x_exact).max() < 1e-4 * np.abs(x_exact).max()
+    # measured 1.7e-6 (period error (wn dt)^2 / 12 = 1e-8 over ~1 period, plus round-off)
+    assert np.abs(x_num - x_exact).max() < 1e-5 * np.abs(x_exact).max()
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -251,7 +285,7 @@ def test_V13_two_dof_half_sine_modal_superposition():
 
 
 def _energy(sa, q, v):
-    return kinetic_energy(q, v, *sa.args()[:4]) + potential_energy(q, *sa.args()[:6])
+    return ref.kinetic_energy(sa, q, v) + ref.potential_energy(sa, q)
 
 
 def test_V14_energy_conserved_undamped_joint_model():
@@ -260,7 +294,7 @@ def test_V14_energy_conserved_undamped_joint_model():
     hist, counters = march(sa, q0, v0, 1e-4, 3000, record_every=10)
     E = np.array([_energy(sa, hist.q[i], hist.v[i]) for i in range(hist.t.size)])
     assert (E.max() - E.min()) / E[0] < 1e-7
-    assert counters["newton"] / 3000 <= 3.0  # Newton converges in 2–3 iterations
+    assert counters["newton"] / 3000 <= 3.0  # the chord iteration converges in 2–3 evaluations
 
 
 def test_V14_energy_balance_damped_joint_model():
@@ -271,23 +305,25 @@ def test_V14_energy_balance_damped_joint_model():
     hist, _ = march(sa, q0, v0, dt, 4000, record_every=1)
     E = np.array([_energy(sa, hist.q[i], hist.v[i]) for i in range(hist.t.size)])
     # dissipated power: sum c (relative rate)^2 from the damping part of 'rest'
-    P = np.zeros(hist.t.size)
-    for i in range(hist.t.size):
-        _, rv, *_ = _rest(sa, hist.q[i], hist.v[i])
-        sa0 = system_arrays(joint_line())
-        _, rv0, *_ = _rest(sa0, hist.q[i], hist.v[i])
-        P[i] = (rv - rv0) @ hist.v[i]
+    P = np.array([ref.damping_forces(sa, hist.q[i], hist.v[i]) @ hist.v[i] for i in range(hist.t.size)])
     W = np.concatenate([[0.0], np.cumsum(0.5 * (P[1:] + P[:-1]) * dt)])
     assert np.abs(E - E[0] + W).max() / E[0] < 1e-6
 
 
 def _radau_reference(sa, q0, v0, t_end):
+    """Radau IIA (order 5, adaptive) on the same equations of motion. The accelerations come from the
+    kernel's residual, which is linear in the accelerations: M = columns of r(q, v, e_j) - r(q, v, 0).
+    That residual is verified against the Lagrangian form above, so this test is about the time
+    integration only (Radau through the reference formulation's nested central differences would take
+    hours of CPU for the same answer)."""
     n = q0.size
+    eye = np.eye(n)
 
     def rhs(_t, y):
         q, v = y[:n], y[n:]
-        M, rest, *_ = _rest(sa, q, v)
-        return np.concatenate([v, np.linalg.solve(M, -rest)])
+        r0 = _kernel(sa, q, v, np.zeros(n))
+        M = np.column_stack([_kernel(sa, q, v, eye[j]) - r0 for j in range(n)])
+        return np.concatenate([v, np.linalg.solve(M, -r0)])
 
     sol = solve_ivp(
         rhs, (0.0, t_end), np.concatenate([q0, v0]), method="Radau", rtol=1e-10, atol=1e-12, dense_output=True

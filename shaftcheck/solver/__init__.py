@@ -14,8 +14,9 @@ Importing this package configures numba once, before any kernel is compiled (doc
   cache is keyed by a hash of the content of all the solver's source files, instead of each file's
   path and modification time: a new virtual environment with the same solver reuses it, and a change
   to any kernel file (which numba's own scheme would miss when a kernel calls into another file)
-  compiles everything again. Numba itself keys each entry by its version and the processor. When that directory cannot be created or written, numba's
-  own rules apply (next to the source if writable, else its user-wide cache).
+  compiles everything again. Numba itself keys each entry by its version and the processor. When
+  that directory cannot be created or written, numba's own rules apply (next to the source if
+  writable, else its user-wide cache).
 """
 
 from __future__ import annotations

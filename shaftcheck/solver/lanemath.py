@@ -5,8 +5,11 @@ of them in one loop (shaftcheck.solver.kinematics). A call to the C library's ``
 ``atan2`` inside such a loop stops LLVM from vectorising it, and a vector library would round
 differently in the vector body and in the scalar remainder, so that a phase's result would depend on
 its position in the batch. These functions use only +, -, *, / and floor, which round the same way in
-every lane and at every vector width (no fused multiply-add: the kernels are compiled without
-fast-math), so a lane's numbers never depend on its neighbours.
+every lane and at every vector width. Of the fast-math licences the kernels allow only contraction
+to fused multiply-add ("contract"), which LLVM decides per expression before vectorising, so the
+vector body and the scalar remainder of a loop fuse the same operations; a lane's numbers never
+depend on its neighbours or the batch width (tests/test_lanemath.py asserts bit-identical envelopes
+at three widths). Results may differ in the last bits between processors with and without FMA.
 
 * ``sincos(x)``: Cody–Waite reduction by pi/2 with a three-part constant (26 + 26 + 53 bits: the
   products j*A and j*B are exact for |j| < 2**27, i.e. |x| < 2.1e8 rad), then the Taylor series of sin

@@ -30,7 +30,7 @@ from numba import njit
 
 from shaftcheck.solver.lanemath import SINCOS_LIMIT
 from shaftcheck.solver.linalg import lu_factor, lu_solve
-from shaftcheck.solver.newton import solve_step
+from shaftcheck.solver.newton import ULP_FLOOR, solve_step
 from shaftcheck.solver.records import (
     ACTIVE,
     AL,
@@ -180,13 +180,18 @@ def consistent_acceleration(sy, ice, L, W, t):
 
 
 @_jit
-def static_equilibrium(sy, ice, L, hold, tol_q, tol_r, max_iter):
-    """Newton on the quasi-static residual (a = 0, v as given) of lane 0 with coordinate ``hold``
-    held (``ice`` must be switched off); the Jacobian by finite differences (exact to ~1e-8).
-    Returns (iterations, converged, largest residual [N*m], its coordinate, last correction [rad])."""
+def static_equilibrium(sy, ice, L, hold, hold_beta, tol_q, tol_r, max_iter):
+    """Newton on the quasi-static residual (a = 0, v as given) of lane 0 with coordinate ``hold`` (and,
+    with ``hold_beta``, the moving inclinations) held (``ice`` must be switched off); the Jacobian by
+    finite differences (exact to ~1e-8).
+    Converged: the correction below ``tol_q`` [rad] (or at the round-off of the angles) and the largest
+    residual below ``tol_r`` [N*m]; a step that makes the sum of squared residuals grow is halved (at
+    most 30 times). Returns (iterations, converged, largest residual [N*m], its coordinate, last correction
+    [rad])."""
     C = L.coord
     n = C.shape[1]
     fixed = sy.coord_flags[F_FIXED]
+    isb = sy.coord_flags[F_BETA]
     Kn = L.Knew
     one = np.int64(1)  # (a literal argument would make numba compile another specialisation)
     zero = np.int64(0)
@@ -201,11 +206,11 @@ def static_equilibrium(sy, ice, L, hold, tol_q, tol_r, max_iter):
         kmax = -1
         for i in range(n):
             C[R0, i, 0] = C[R, i, 0]
-            if i != hold and not fixed[i] and abs(C[R0, i, 0]) > rmax:
+            if i != hold and not (fixed[i] or (hold_beta and isb[i])) and abs(C[R0, i, 0]) > rmax:
                 rmax = abs(C[R0, i, 0])
                 kmax = i
         for j in range(n):
-            if j == hold or fixed[j]:
+            if j == hold or (fixed[j] or (hold_beta and isb[j])):
                 for i in range(n):
                     Kn[i, j, 0] = 1.0 if i == j else 0.0
                 continue
@@ -214,21 +219,45 @@ def static_equilibrium(sy, ice, L, hold, tol_q, tol_r, max_iter):
             residual(sy, ice, L, one, 0.0, 0.0)
             d = C[Q, j, 0] - qj
             for i in range(n):
-                held = i == hold or fixed[i]
+                held = i == hold or (fixed[i] or (hold_beta and isb[i]))
                 Kn[i, j, 0] = 0.0 if held else (C[R, i, 0] - C[R0, i, 0]) / d
             C[Q, j, 0] = qj
         lu_factor(Kn, n, one, zero)
         for i in range(n):
-            C[DQ, i, 0] = 0.0 if (i == hold or fixed[i]) else -C[R0, i, 0]
+            C[DQ, i, 0] = 0.0 if (i == hold or (fixed[i] or (hold_beta and isb[i]))) else -C[R0, i, 0]
         lu_solve(Kn, C[DQ], n, one, zero)
         dmax = 0.0
+        qmax = 0.0
         for i in range(n):
+            C[QN, i, 0] = C[Q, i, 0]
             C[Q, i, 0] += C[DQ, i, 0]
             dmax = max(dmax, abs(C[DQ, i, 0]))
+            qmax = max(qmax, abs(C[Q, i, 0]))
         if not np.isfinite(dmax):
             return it + 1, False, rmax, kmax, dmax
-        if dmax < tol_q and rmax < tol_r:
+        if (dmax < tol_q or dmax <= ULP_FLOOR * (1.0 + qmax)) and rmax < tol_r:
             return it + 1, True, rmax, kmax, dmax
+        # backtracking: halve the step while it makes the sum of squared residual torques grow (a descent
+        # direction for it, whatever the scaling; the joints'
+        # secondary moments make the equilibrium strongly nonlinear when the twist is many radians)
+        lam = 1.0
+        r2 = 0.0
+        for i in range(n):
+            if i != hold and not (fixed[i] or (hold_beta and isb[i])):
+                r2 += C[R0, i, 0] * C[R0, i, 0]
+        for _ in range(30):
+            residual(sy, ice, L, one, 0.0, 0.0)
+            rnew = 0.0
+            for i in range(n):
+                if i != hold and not (fixed[i] or (hold_beta and isb[i])):
+                    rnew += C[R, i, 0] * C[R, i, 0]
+            # (not once the residual meets its tolerance: then only round-off is left in it)
+            if rnew <= r2 or lam < 1e-6 or rmax < tol_r:
+                break
+            lam *= 0.5
+            for i in range(n):
+                C[Q, i, 0] = C[QN, i, 0] + lam * C[DQ, i, 0]
+        dmax *= lam
     return max_iter, False, rmax, kmax, dmax
 
 

@@ -30,7 +30,8 @@ body-torque form"):
    input and G tau to its inclination — reverse-mode differentiation of the kinematics, O(bodies).
 
 The result equals the residual of the Lagrangian form M a + h + f - Q with M and h from the
-Christoffel symbols (tests/test_residual.py compares both at random states).
+Christoffel symbols (tests/test_solver_verification.py compares both at random states, with the
+independent formulation of tests/reference_dynamics.py).
 
 Every loop over lanes is straight-line arithmetic (shaftcheck.solver.lanemath for sin, cos, atan),
 so LLVM vectorises it; nothing is allocated.

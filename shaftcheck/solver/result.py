@@ -23,6 +23,9 @@ class TransientResult:
     ``spring_torque`` [N*m] per spring (columns ``spring_names``); ``body_speed_rpm`` per body;
     ``beta_deg`` per dynamic joint; energy terms [J]: kinetic, potential, dissipated (cumulative),
     work_in (cumulative work of the motor, the propeller law, the ice torque and the ice bending moment).
+    ``spring_max`` / ``spring_min`` [N*m]: the run's envelope per spring as the scan defines it (with the
+    extrema between the steps from the step's cubic Hermite interpolant), so that the peaks equal the
+    scan's at the same grid point; the rows of ``spring_torque`` are the values at the steps.
     """
 
     point: dict[str, Any]
@@ -43,6 +46,8 @@ class TransientResult:
     work_in: np.ndarray
     stalled: bool = False
     settings: dict[str, Any] = field(default_factory=dict)
+    spring_max: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    spring_min: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     ARRAYS = (
         "t",
@@ -58,6 +63,7 @@ class TransientResult:
         "dissipated",
         "work_in",
     )
+    ENVELOPES = ("spring_max", "spring_min")
 
     @property
     def energy_balance_error(self) -> float:
@@ -67,17 +73,24 @@ class TransientResult:
         return float(np.max(np.abs(err)) / max(float(np.max(np.abs(E))), 1.0))
 
     def peaks(self) -> dict[str, Any]:
-        """Peak |torque| and extrema per spring, beta excursion, minimum propeller speed."""
+        """Peak |torque| and extrema per spring (the envelope, with the extrema between the steps when
+        the run has it; the time of the peak is that of the largest step value), beta excursion,
+        minimum propeller speed."""
         out: dict[str, Any] = {"springs": {}}
+        envelope = (
+            self.spring_max.size == len(self.spring_names) and self.spring_min.size == self.spring_max.size
+        )
         for i, name in enumerate(self.spring_names):
             col = self.spring_torque[:, i]
             k = int(np.argmax(np.abs(col)))
+            hi = float(self.spring_max[i]) if envelope else float(col.max())
+            lo = float(self.spring_min[i]) if envelope else float(col.min())
             out["springs"][name] = {
-                "peak_abs": float(abs(col[k])),
+                "peak_abs": max(hi, -lo),
                 "time_of_peak": float(self.t[k]),
-                "max": float(col.max()),
-                "min": float(col.min()),
-                "amplitude": float(0.5 * (col.max() - col.min())),
+                "max": hi,
+                "min": lo,
+                "amplitude": 0.5 * (hi - lo),
             }
         out["beta_deg"] = {
             n: {"max": float(self.beta_deg[:, j].max()), "min": float(self.beta_deg[:, j].min())}
@@ -101,7 +114,7 @@ class TransientResult:
             "stalled": self.stalled,
             "settings": self.settings,
         }
-        for k in self.ARRAYS:
+        for k in self.ARRAYS + self.ENVELOPES:
             d[k] = np.asarray(getattr(self, k)).tolist()
         return d
 
@@ -113,6 +126,7 @@ class TransientResult:
         for k in ("spring_torque", "body_speed_rpm", "beta_deg"):
             if arrays[k].ndim == 1:
                 arrays[k] = arrays[k].reshape(arrays["t"].size, -1)
+        envelopes = {k: np.asarray(d.get(k, []), dtype=float) for k in TransientResult.ENVELOPES}
         return TransientResult(
             point=d["point"],
             spring_names=d["spring_names"],
@@ -121,6 +135,7 @@ class TransientResult:
             stalled=bool(d["stalled"]),
             settings=d["settings"],
             **arrays,
+            **envelopes,
         )
 
     def save(self, path: str | Path) -> None:

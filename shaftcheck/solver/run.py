@@ -33,6 +33,9 @@ from shaftcheck.solver.system import (
     SystemArrays,
 )
 
+# Newton iterations of each stage of the static equilibrium before a run
+STATIC_MAX_ITER = 50
+
 # bump when results of an unchanged input may change (cache key)
 SOLVER_VERSION = "2"
 
@@ -75,9 +78,12 @@ class SolverSettings:
             return rc.COUPLING_STAGGERED
         raise ValueError(f"unknown coupling scheme {self.coupling!r}")
 
-    def record(self, dt: float | None = None) -> rc.Settings:
-        """The kernels' settings record (``dt`` overrides the step)."""
+    def record(self, sysa: SystemArrays, dt: float | None = None) -> rc.Settings:
+        """The kernels' settings record for ``sysa`` (``dt`` overrides the step). Staggered coupling
+        counts sweeps (at most ``max_coupling``); on a system without a moving inclination it is the
+        monolithic Newton iteration (at most ``max_newton``)."""
         code = self.coupling_code()
+        sweeps = code == rc.COUPLING_STAGGERED and bool(np.asarray(sysa.beta_mask).any())
         if self.extrema not in ("hermite", "steps"):
             raise ValueError(f"unknown extrema definition {self.extrema!r} (hermite, steps)")
         return rc.Settings(
@@ -85,7 +91,7 @@ class SolverSettings:
             coupling=code,
             coupling_tol=float(self.coupling_tol),
             tol_q=float(self.tol_q),
-            max_iter=int(self.max_coupling if code == rc.COUPLING_STAGGERED else self.max_newton),
+            max_iter=int(self.max_coupling if sweeps else self.max_newton),
             min_prop_speed=float(self.min_prop_speed),
             hermite=self.extrema == "hermite",
             refresh_every=int(self.refresh_every),
@@ -261,8 +267,6 @@ def _envelope(sysa: SystemArrays, width: int) -> rc.Envelope:
     return rc.new_envelope(sysa.joint_i.shape[0], sysa.spring_i.shape[0], width)
 
 
-
-
 def _no_snapshots(n: int) -> rc.Snapshots:
     return rc.new_snapshots(np.zeros(0), n)
 
@@ -320,6 +324,11 @@ def static_start(
     Newton on the quasi-static residual (inertia terms dropped) with the prime-mover coordinate held;
     returns q at t = 0 (prime-mover angle 0). ``where`` (case, speed, beta0) goes into the errors."""
     n = sysa.n
+    moving = sysa.joint_i[:, 2] >= 0
+    beta0 = sysa.joint_f[:, 1]
+    if np.any(moving & ((beta0 <= 0.0) | (beta0 >= BETA_MAX))):
+        # the joint model needs 0 < beta < 45 deg from the start (the first step would only confirm it)
+        _raise_status(rc.ST_BETA_RANGE, 0.0, 0, where, beta_excursion(sysa, beta0, beta0))
     sy = sysa.record()
     L = _lanes(sysa, 1)
     if sysa.beta_mask.any():
@@ -329,7 +338,21 @@ def static_start(
     mb = int(sysa.load_i[L_MOTOR_BODY])
     hold = int(sysa.body_i[mb, 1])
     tq, tr = _tols(settings)
-    its, ok, rmax, kmax, dmax = mk.static_equilibrium(sy, _ice_record(None), L, hold, tq, max(tr, 1e-6), 50)
+    # in stages, each from the last: the torsion with the moving inclinations held at 0 (a straight
+    # line: no joint terms that vary with the shaft angle), the torsion at the start inclinations, then
+    # everything. A soft coupling may twist by many radians under the mean torque, and a joint's
+    # terms vary as sin 2 theta: one Newton iteration from the untwisted line across them can wander.
+    beta0_q = L.coord[rc.Q, :, 0][sysa.beta_mask].copy()
+    stages = [(True, True), (True, False)] if sysa.beta_mask.any() else []
+    stages.append((False, False))
+    ok, rmax, kmax, dmax = True, 0.0, -1, 0.0
+    for hold_beta, straight in stages:
+        L.coord[rc.Q, sysa.beta_mask, 0] = 0.0 if straight else beta0_q
+        _its, ok, rmax, kmax, dmax = mk.static_equilibrium(
+            sy, _ice_record(None), L, hold, np.bool_(hold_beta), tq, max(tr, 1e-6), STATIC_MAX_ITER
+        )
+        if not ok:
+            break
     q = L.coord[rc.Q, :, 0].copy()
     if not np.all(np.isfinite(q)):
         raise AnalysisError("static equilibrium: singular stiffness (the line is not held together)", where)
@@ -337,9 +360,9 @@ def static_start(
         names = sysa.names.get("coordinates", [])
         at = f" at '{names[kmax]}'" if 0 <= kmax < len(names) else ""
         raise ConvergenceError(
-            "static equilibrium at the operating speed did not converge in 50 Newton iterations "
-            f"(largest residual torque {rmax:.4g} N*m{at}, last correction {dmax:.3g} rad, "
-            f"tolerance {tq:.3g} rad)",
+            "static equilibrium at the operating speed did not converge in "
+            f"{STATIC_MAX_ITER} Newton iterations (largest residual torque {rmax:.4g} N*m{at}, "
+            f"last correction {dmax:.3g} rad, tolerance {tq:.3g} rad)",
             where,
         )
     del n
@@ -366,7 +389,7 @@ def steady_state(
     exactly on it)."""
     sysa = _loaded(sysa, op)
     sy = sysa.record()
-    cfg = settings.record()
+    cfg = settings.record(sysa)
     ice = _ice_record(None)
     n = sysa.n
     ns = sysa.spring_i.shape[0]
@@ -393,7 +416,9 @@ def steady_state(
         nonlocal steps, newton, sweeps
         work, E = _envelope(sysa, 1), _envelope(sysa, 1)
         snaps = rc.new_snapshots(targets, n) if targets.size else none
-        t_end, done, taken, _, _, _ = mk.march(sy, ice, cfg, L, S, work, E, 1, t_now, nsteps, 1e300, snaps, stop, norec)
+        t_end, done, taken, _, _, _ = mk.march(
+            sy, ice, cfg, L, S, work, E, 1, t_now, nsteps, 1e300, snaps, stop, norec
+        )
         _check_lane(sysa, E, 0, where)
         steps += int(done)
         newton += int(E.count[rc.C_EVALS, 0])
@@ -450,8 +475,15 @@ def steady_state(
 
 
 def _start_lanes(
-    sysa: SystemArrays, sy: rc.System, ice: rc.IceLoad, L: rc.Lanes, q: np.ndarray, v: np.ndarray,
-    z: np.ndarray, e: np.ndarray, width: int,
+    sysa: SystemArrays,
+    sy: rc.System,
+    ice: rc.IceLoad,
+    L: rc.Lanes,
+    q: np.ndarray,
+    v: np.ndarray,
+    z: np.ndarray,
+    e: np.ndarray,
+    width: int,
 ) -> None:
     """Load the first ``len(q)`` lanes with states (the rest repeat the last one), set each lane's
     first-impact angle and a consistent acceleration, and reset the iteration state."""
@@ -475,7 +507,9 @@ def _start_lanes(
     mk.consistent_acceleration(sy, ice, L, width, 0.0)
 
 
-def _phi_end_and_steps(sysa: SystemArrays, settings: SolverSettings, ice: IceInput, w_prop: float) -> tuple[float, int]:
+def _phi_end_and_steps(
+    sysa: SystemArrays, settings: SolverSettings, ice: IceInput, w_prop: float
+) -> tuple[float, int]:
     phi_end = ice.span + settings.tail_revolutions * 2 * math.pi
     nominal_steps = phi_end / (max(1e-9, w_prop) * settings.dt)
     return phi_end, math.ceil(3.0 * nominal_steps) + 100
@@ -497,7 +531,7 @@ def ice_batch(
     ``ice_time_speed > 0``: the table follows time at that speed (comparisons with linear tools only)."""
     sysa = _loaded(sysa, op)
     sy = sysa.record()
-    cfg = settings.record()
+    cfg = settings.record(sysa)
     icer = _ice_record(ice, ice_time_speed)
     n, ns, nj = sysa.n, sysa.spring_i.shape[0], sysa.joint_i.shape[0]
     P = steady.snap_q.shape[0]
@@ -517,9 +551,13 @@ def ice_batch(
         m = min(width, P - lo)
         w = min(width, 16 * math.ceil(m / 16))
         sl = slice(lo, lo + m)
-        _start_lanes(sysa, sy, icer, L, steady.snap_q[sl], steady.snap_v[sl], steady.snap_z[sl], steady.snap_e[sl], w)
+        _start_lanes(
+            sysa, sy, icer, L, steady.snap_q[sl], steady.snap_v[sl], steady.snap_z[sl], steady.snap_e[sl], w
+        )
         work, E = _envelope(sysa, width), _envelope(sysa, width)
-        _, done, _, _, iters, formed = mk.march(sy, icer, cfg, L, S, work, E, w, 0.0, max_steps, phi_end, none, False, norec)
+        _, done, _, _, iters, formed = mk.march(
+            sy, icer, cfg, L, S, work, E, w, 0.0, max_steps, phi_end, none, False, norec
+        )
         batch_steps += done
         batch_iters += iters
         batch_formed += formed
@@ -541,9 +579,13 @@ def ice_batch(
     if bad.size:
         p = int(bad[0])
         info = where or PointInfo()
-        info = PointInfo(info.case, info.speed_rpm, math.degrees(steady.phases[p]), info.beta0_deg, None, None)
+        info = PointInfo(
+            info.case, info.speed_rpm, math.degrees(steady.phases[p]), info.beta0_deg, None, None
+        )
         extra = beta_excursion(sysa, out["bmax"][p], out["bmin"][p]) if status[p] == rc.ST_BETA_RANGE else ""
-        _raise_status(int(status[p]), float(tfail[p]), int(steps[p]), info, f"{extra} ({bad.size} phase(s) failed)")
+        _raise_status(
+            int(status[p]), float(tfail[p]), int(steps[p]), info, f"{extra} ({bad.size} phase(s) failed)"
+        )
     return BatchResult(
         phases=steady.phases.copy(),
         spring_max=out["max"],
@@ -608,7 +650,7 @@ def ice_history(
     del pre_time
     sysa = _loaded(sysa, op)
     sy = sysa.record()
-    cfg = settings.record()
+    cfg = settings.record(sysa)
     icer = _ice_record(ice)
     n, ns = sysa.n, sysa.spring_i.shape[0]
     w_p = _prop_speed(sysa, steady)
@@ -616,7 +658,9 @@ def ice_history(
     sl = slice(phase_index, phase_index + 1)
     L = _lanes(sysa, 1)
     S = _lanes(sysa, 1)
-    _start_lanes(sysa, sy, icer, L, steady.snap_q[sl], steady.snap_v[sl], steady.snap_z[sl], steady.snap_e[sl], 1)
+    _start_lanes(
+        sysa, sy, icer, L, steady.snap_q[sl], steady.snap_v[sl], steady.snap_z[sl], steady.snap_e[sl], 1
+    )
     work, E = _envelope(sysa, 1), _envelope(sysa, 1)
     rec = rc.new_record(max(1, int(record_every)), max_steps, n, ns)
     _, _, _, taken, _, _ = mk.march(
@@ -637,7 +681,7 @@ def march(
     record_every: int = 1,
     ice: IceInput | None = None,
     ice_start_angle: float = 0.0,
-    tol_q: float = 1e-12,
+    tol_q: float = 1e-14,
     tol_r: float = 1e-6,
     z0: float = 0.0,
     ice_time_speed: float = 0.0,
@@ -655,10 +699,16 @@ def march(
     del tol_r
     sy = sysa.record()
     settings = SolverSettings(
-        dt=dt, coupling=coupling, coupling_tol=coupling_tol, tol_q=tol_q, max_newton=50, max_coupling=200,
-        min_prop_speed=-1e300, extrema=extrema,
+        dt=dt,
+        coupling=coupling,
+        coupling_tol=coupling_tol,
+        tol_q=tol_q,
+        max_newton=50,
+        max_coupling=200,
+        min_prop_speed=-1e300,
+        extrema=extrema,
     )
-    cfg = settings.record()
+    cfg = settings.record(sysa)
     icer = _ice_record(ice, ice_time_speed)
     n, ns = sysa.n, sysa.spring_i.shape[0]
     L = _lanes(sysa, 1)
@@ -697,7 +747,9 @@ def energy_terms(sysa: SystemArrays, q: np.ndarray, v: np.ndarray) -> tuple[floa
     return float(T[0]), float(V[0]), float(P[0])
 
 
-def energy_series(sysa: SystemArrays, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def energy_series(
+    sysa: SystemArrays, q: np.ndarray, v: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``energy_terms`` for states q, v of shape [m, n]: arrays of m values each."""
     q = np.asarray(q, dtype=float)
     v = np.asarray(v, dtype=float)
@@ -719,7 +771,9 @@ def energy_series(sysa: SystemArrays, q: np.ndarray, v: np.ndarray) -> tuple[np.
         x = th[:, s_body] + jf[0]
         a1, b1, a2, _, a3, _ = _joints.spider_rate_coefficients(x, beta)
         w_in = w[:, s_body]
-        T += 0.5 * (jf[2] * (a1 * w_in + b1 * bdot) ** 2 + jf[3] * (a2 * w_in) ** 2 + jf[4] * (a3 * w_in) ** 2)
+        T += 0.5 * (
+            jf[2] * (a1 * w_in + b1 * bdot) ** 2 + jf[3] * (a2 * w_in) ** 2 + jf[4] * (a3 * w_in) ** 2
+        )
         if bc >= 0:
             T += 0.5 * jf[5] * bdot**2
             V += 0.5 * jf[6] * (beta - jf[8]) ** 2

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from shaftcheck.solver import records as R
+from shaftcheck.solver import records as rc
 from shaftcheck.solver.records import System
 
 # body_i columns
@@ -136,28 +136,28 @@ class SystemArrays:
         """The named record the compiled kernels read (shaftcheck.solver.records.System)."""
         jf = self.joint_f
         nj = jf.shape[0]
-        joint_f = np.zeros((nj, R.N_JOINT_F))
-        joint_f[:, R.J_PSI] = jf[:, J_PSI]
-        joint_f[:, R.J_BETA] = jf[:, J_BETA]
-        joint_f[:, R.J_SINB] = np.sin(jf[:, J_BETA])
-        joint_f[:, R.J_COSB] = np.cos(jf[:, J_BETA])
-        joint_f[:, R.J_I1] = jf[:, J_I1]
-        joint_f[:, R.J_I2] = jf[:, J_I2]
-        joint_f[:, R.J_I3] = jf[:, J_I3]
-        joint_f[:, R.J_JB] = jf[:, J_JB]
-        joint_f[:, R.J_KB] = jf[:, J_KB]
-        joint_f[:, R.J_CB] = jf[:, J_CB]
-        joint_f[:, R.J_BREST] = jf[:, J_BREST]
+        joint_f = np.zeros((nj, rc.N_JOINT_F))
+        joint_f[:, rc.J_PSI] = jf[:, J_PSI]
+        joint_f[:, rc.J_BETA] = jf[:, J_BETA]
+        joint_f[:, rc.J_SINB] = np.sin(jf[:, J_BETA])
+        joint_f[:, rc.J_COSB] = np.cos(jf[:, J_BETA])
+        joint_f[:, rc.J_I1] = jf[:, J_I1]
+        joint_f[:, rc.J_I2] = jf[:, J_I2]
+        joint_f[:, rc.J_I3] = jf[:, J_I3]
+        joint_f[:, rc.J_JB] = jf[:, J_JB]
+        joint_f[:, rc.J_KB] = jf[:, J_KB]
+        joint_f[:, rc.J_CB] = jf[:, J_CB]
+        joint_f[:, rc.J_BREST] = jf[:, J_BREST]
         joint_i = np.zeros((nj, 2), dtype=np.int64)
-        joint_i[:, R.J_IN] = self.joint_i[:, J_IN]
-        joint_i[:, R.J_BCOORD] = self.joint_i[:, J_BCOORD]
+        joint_i[:, rc.J_IN] = self.joint_i[:, J_IN]
+        joint_i[:, rc.J_BCOORD] = self.joint_i[:, J_BCOORD]
         flags = np.zeros((2, self.n), dtype=np.bool_)
         if int(self.load_i[L_CONTROL]) == CONTROL_FIXED_SPEED:
             coord = int(self.body_i[int(self.load_i[L_MOTOR_BODY]), B_COORD])
             if coord < 0:
                 raise ValueError("a fixed-speed prime mover must sit on an independent body")
-            flags[R.F_FIXED, coord] = True
-        flags[R.F_BETA] = self.beta_mask
+            flags[rc.F_FIXED, coord] = True
+        flags[rc.F_BETA] = self.beta_mask
         n_t = int(np.count_nonzero(~self.beta_mask))
         if self.beta_mask[:n_t].any():
             raise ValueError("the inclination coordinates must come after the torsional ones")
@@ -192,3 +192,20 @@ class SystemArrays:
         if Cg.shape[0] != self.n or not np.any(Cg):
             return np.zeros((0, 0))
         return Cg
+
+
+def torque_limit(w: float, curve: np.ndarray) -> tuple[float, float]:
+    """Largest prime-mover torque at speed |w| [N*m] and its slope against w [N*m*s/rad]: linear in
+    the (speed [rad/s], torque [N*m]) table, constant beyond its ends (the kernels' rule, here for
+    one value outside them)."""
+    curve = np.asarray(curve, dtype=float).reshape(-1, 2)
+    aw = abs(float(w))
+    m = curve.shape[0]
+    if aw <= curve[0, 0] or m == 1:
+        return float(curve[0, 1]), 0.0
+    if aw >= curve[m - 1, 0]:
+        return float(curve[m - 1, 1]), 0.0
+    i = int(np.searchsorted(curve[:, 0], aw, side="left")) - 1
+    w0, w1 = curve[i, 0], curve[i + 1, 0]
+    slope = (curve[i + 1, 1] - curve[i, 1]) / (w1 - w0)
+    return float(curve[i, 1] + slope * (aw - w0)), float(slope if w >= 0 else -slope)
