@@ -128,8 +128,10 @@ class FaultyInputs(ScanInputs):
     fault: str = "kill"
     marker: str = ""
 
-    def run(self, unit: tuple[int, int, int]) -> UnitResult:
-        if tuple(unit) == tuple(self.bad):
+    def run_group(self, group: tuple[tuple[int, int, int], ...]) -> list[UnitResult]:
+        # the executors run groups of units that share a steady state; the fault strikes the group
+        # that holds the bad unit
+        if tuple(self.bad) in {tuple(u) for u in group}:
             if self.fault == "kill" or (self.fault == "kill-once" and not os.path.exists(self.marker)):
                 if self.marker:
                     Path(self.marker).touch()
@@ -144,7 +146,7 @@ class FaultyInputs(ScanInputs):
                     raise KeyboardInterrupt
                 except KeyboardInterrupt as exc:
                     raise SystemError("CPUDispatcher(...) returned a result with an exception set") from exc
-        return super().run(unit)
+        return super().run_group(group)
 
 
 def faulty(line, plan: ScanPlan, **kw: Any) -> FaultyInputs:

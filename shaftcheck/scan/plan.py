@@ -76,6 +76,8 @@ class ScanPlan:
     # rad, per scanned inclination the beta0 of every joint; empty: betas[b] for every joint (an entry
     # of analysis.inclinations). Without analysis.inclinations each joint starts at its design beta.
     joint_betas: list[list[float]] = field(default_factory=list)
+    # run only the phases of one response period and copy the rest (shaftcheck.scan.symmetry)
+    mirror_phases: bool = True
 
     def beta_values(self, b: int, n_joints: int) -> list[float]:
         """beta0 [rad] of each of the ``n_joints`` joints at scanned inclination ``b``."""
@@ -112,6 +114,7 @@ class ScanPlan:
             "notes": list(self.notes),
             "f_max": self.f_max,
             "joint_betas": [list(r) for r in self.joint_betas],
+            "mirror_phases": self.mirror_phases,
         }
 
     @staticmethod
@@ -128,6 +131,7 @@ class ScanPlan:
             notes=list(d.get("notes", [])),
             f_max=float(d.get("f_max", 0.0)),
             joint_betas=[[float(x) for x in r] for r in d.get("joint_betas", [])],
+            mirror_phases=bool(d.get("mirror_phases", True)),
         )
 
     def digest(self) -> str:

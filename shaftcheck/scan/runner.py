@@ -1,8 +1,10 @@
 """Run every unit of a plan with the serial, process-pool or Dask executor, through the cache.
 
-The unit of work is one (case, speed, beta0) point (shaftcheck.scan.unit.run_unit). Units are
-independent and computed by the same compiled code whatever executes them, so the assembled result is
-bit-identical for any executor and worker count; it is assembled in the plan's fixed unit order.
+A unit is one (case, speed, beta0) point; the task an executor runs is a group of the units of one
+speed and inclination that share a periodic steady state (shaftcheck.scan.unit.run_units_group).
+Units are computed by the same compiled code whatever executes them and do not depend on the group
+they are computed in, so the assembled result is bit-identical for any executor and worker count; it
+is assembled in the plan's fixed unit order, and the cache holds one entry per unit.
 
 Faults (docs/reliability.md): every unit is written to the cache (atomically) as soon as it is
 finished, so whatever stops a scan, the finished units survive and a rerun computes only the rest.
@@ -35,12 +37,13 @@ import numpy as np
 from shaftcheck.errors import AnalysisError, PointInfo, ShaftcheckError
 from shaftcheck.scan.cache import UnitCache, unit_key
 from shaftcheck.scan.plan import ScanPlan
-from shaftcheck.scan.unit import UnitResult, run_unit, where
+from shaftcheck.scan.unit import UnitResult, run_units_group, shared_steady_state_groups, where
 from shaftcheck.solver.run import SOLVER_VERSION
 from shaftcheck.solver.system import IceInput, SystemArrays
 
 ProgressFn = Callable[[int, int, UnitResult | None], None]
 Unit = tuple[int, int, int]
+Group = tuple[Unit, ...]
 
 # after Ctrl-C, how long the units already running in worker processes may take to finish (and be
 # cached) before the workers are terminated [s]
@@ -95,9 +98,13 @@ class ScanInputs:
     plan: ScanPlan
     ice: dict[tuple[int, int], IceInput]
 
-    def run(self, unit: tuple[int, int, int]) -> UnitResult:
-        c, _, b = unit
-        return run_unit(self.system, self.coord_ratios, self.plan, unit, self.ice[(c, b)])
+    def run(self, unit: Unit) -> UnitResult:
+        return self.run_group((unit,))[0]
+
+    def run_group(self, group: Group) -> list[UnitResult]:
+        """The units of one speed and inclination, from one steady state (in the group's order)."""
+        ices = [self.ice[(c, b)] for c, _, b in group]
+        return run_units_group(self.system, self.coord_ratios, self.plan, list(group), ices)
 
 
 # per-process copy of the inputs (set once by the pool initializer: the tables are not re-sent per task)
@@ -113,13 +120,13 @@ def _init_worker(inputs: ScanInputs) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def _work(unit: tuple[int, int, int]) -> UnitResult:
+def _work(group: Group) -> list[UnitResult]:
     assert _WORKER_INPUTS is not None, "worker not initialised"
-    return _WORKER_INPUTS.run(unit)
+    return _WORKER_INPUTS.run_group(group)
 
 
-def _dask_work(inputs: ScanInputs, unit: tuple[int, int, int]) -> UnitResult:
-    return inputs.run(unit)
+def _dask_work(inputs: ScanInputs, group: Group) -> list[UnitResult]:
+    return inputs.run_group(group)
 
 
 def default_workers() -> int:
@@ -212,22 +219,24 @@ def run_units(
         )
 
     n_workers = workers or default_workers()
-    if todo:
+    groups = [tuple(g) for g in shared_steady_state_groups(plan, todo)]
+    if groups:
         if executor == "serial" or (executor == "processes" and n_workers == 1):
-            for u in todo:
+            for g in groups:
                 try:
-                    r = inputs.run(u)
+                    rs = inputs.run_group(g)
                 except ShaftcheckError:
                     raise
                 except Exception as exc:
                     if carries_keyboard_interrupt(exc):
                         raise KeyboardInterrupt from exc
-                    raise aborted(_unexpected(exc), u) from exc
-                finished(u, r)
+                    raise aborted(_unexpected(exc), g[0]) from exc
+                for u, r in zip(g, rs, strict=True):
+                    finished(u, r)
         elif executor == "processes":
-            _run_processes(inputs, todo, finished, keep, aborted, n_workers)
+            _run_processes(inputs, groups, finished, keep, aborted, n_workers)
         else:
-            _run_dask(inputs, todo, finished, keep, aborted, n_workers, dask_address)
+            _run_dask(inputs, groups, finished, keep, aborted, n_workers, dask_address)
     stats = {
         "units": total,
         "computed": len(todo),
@@ -267,11 +276,13 @@ def _unexpected(exc: BaseException) -> str:
     )
 
 
-def _harvest(pending: dict[Any, Unit], keep: Callable[[Unit, UnitResult], None], ok: Callable) -> None:
-    """Keep (cache) every pending future that has a result; ``ok(fut)`` says whether it has one."""
-    for fut, u in sorted(pending.items(), key=lambda item: item[1]):
+def _harvest(pending: dict[Any, Group], keep: Callable[[Unit, UnitResult], None], ok: Callable) -> None:
+    """Keep (cache) the units of every pending future that has a result; ``ok(fut)`` says whether it
+    has one."""
+    for fut, g in sorted(pending.items(), key=lambda item: item[1]):
         if ok(fut):
-            keep(u, fut.result())
+            for u, r in zip(g, fut.result(), strict=True):
+                keep(u, r)
 
 
 def _future_ok(fut: Future) -> bool:
@@ -280,7 +291,7 @@ def _future_ok(fut: Future) -> bool:
 
 def _run_processes(
     inputs: ScanInputs,
-    todo: list[Unit],
+    todo: list[Group],
     finished: Callable[[Unit, UnitResult], None],
     keep: Callable[[Unit, UnitResult], None],
     aborted: Callable[..., ScanAbortedError],
@@ -290,33 +301,35 @@ def _run_processes(
     pool = ProcessPoolExecutor(
         max_workers=n_workers, mp_context=ctx, initializer=_init_worker, initargs=(inputs,)
     )
-    pending: dict[Future, Unit] = {}
+    pending: dict[Future, Group] = {}
     procs: list[Any] = []
     clean = False
     try:
-        pending = {pool.submit(_work, u): u for u in todo}
+        pending = {pool.submit(_work, g): g for g in todo}
         # the worker processes (all started by now): kept, so that they can be ended whatever happens
         procs = list((getattr(pool, "_processes", None) or {}).values())
         while pending:
             done_set, _ = wait(pending, return_when=FIRST_COMPLETED)
             lost: list[Unit] = []
             for fut in sorted(done_set, key=lambda f: pending[f]):
-                u = pending.pop(fut)
+                g = pending.pop(fut)
                 exc = fut.exception()
                 if exc is None:
-                    finished(u, fut.result())
+                    for u, r in zip(g, fut.result(), strict=True):
+                        finished(u, r)
                 elif isinstance(exc, BrokenProcessPool):
-                    lost.append(u)
+                    lost.extend(g)
                 elif isinstance(exc, ShaftcheckError):
                     raise exc
                 elif isinstance(exc, Exception):
-                    raise aborted(_unexpected(exc), u) from exc
+                    raise aborted(_unexpected(exc), g[0]) from exc
                 else:  # a BaseException (KeyboardInterrupt, SystemExit) inside a worker
                     raise exc
             if lost:
                 # whatever had finished before the pool broke is kept; the rest is lost with the pool
                 _harvest(pending, keep, _future_ok)
-                lost += list(pending.values())
+                for g in pending.values():
+                    lost.extend(g)
                 pending.clear()
                 first = min(lost)
                 raise aborted(
@@ -357,7 +370,7 @@ def _stop_pool(pool: ProcessPoolExecutor, procs: list[Any]) -> None:
 
 def _run_dask(
     inputs: ScanInputs,
-    todo: list[Unit],
+    todo: list[Group],
     finished: Callable[[Unit, UnitResult], None],
     keep: Callable[[Unit, UnitResult], None],
     aborted: Callable[..., ScanAbortedError],
@@ -387,14 +400,15 @@ def _run_dask(
             f"the Dask scheduler at {address!r}" if address not in (None, "local") else "a local Dask cluster"
         )
         raise aborted(f"cannot start or reach {where_}: {type(exc).__name__}: {exc}", None, False) from exc
-    futures: dict[Any, Unit] = {}
+    futures: dict[Any, Group] = {}
     try:
         shared = client.scatter(inputs, broadcast=True)
-        futures = {client.submit(_dask_work, shared, u, pure=False): u for u in todo}
+        futures = {client.submit(_dask_work, shared, g, pure=False): g for g in todo}
         for fut in as_completed(list(futures)):
-            u = futures.pop(fut)
+            g = futures.pop(fut)
+            u = g[0]
             try:
-                r = fut.result()
+                rs = fut.result()
             except KilledWorker as exc:
                 _harvest(futures, keep, lambda f: f.status == "finished")
                 raise aborted(
@@ -411,7 +425,8 @@ def _run_dask(
                 ) from exc
             except Exception as exc:
                 raise aborted(_unexpected(exc), u) from exc
-            finished(u, r)
+            for uu, r in zip(g, rs, strict=True):
+                finished(uu, r)
     except KeyboardInterrupt:
         _harvest(futures, keep, lambda f: f.status == "finished")
         raise

@@ -16,6 +16,7 @@ import numpy as np
 
 from shaftcheck.errors import AnalysisError, PointInfo
 from shaftcheck.scan.plan import ScanPlan
+from shaftcheck.scan.symmetry import PhaseClasses, phase_classes, response_period
 from shaftcheck.solver.run import (
     OperatingPoint,
     SolverSettings,
@@ -58,6 +59,8 @@ class UnitResult:
     newton_per_step: float = 0.0
     coupling_max: int = 0
     steps: int = 0
+    phases_run: int = 0  # phases computed (the others mirror one of them, shaftcheck.scan.symmetry)
+    phase_period_deg: float = 360.0  # response period in the start phase
     seconds: float = 0.0
 
     ARRAYS = (
@@ -75,7 +78,16 @@ class UnitResult:
         "vib_max",
         "vib_min",
     )
-    SCALARS = ("dt", "periodicity", "newton_per_step", "coupling_max", "steps", "seconds")
+    SCALARS = (
+        "dt",
+        "periodicity",
+        "newton_per_step",
+        "coupling_max",
+        "steps",
+        "phases_run",
+        "phase_period_deg",
+        "seconds",
+    )
 
     def to_arrays(self) -> dict[str, Any]:
         d: dict[str, Any] = {k: getattr(self, k) for k in self.ARRAYS}
@@ -107,7 +119,8 @@ class UnitResult:
         for k in UnitResult.ARRAYS:
             setattr(u, k, np.asarray(d[k]))
         for k in UnitResult.SCALARS:
-            setattr(u, k, type(getattr(u, k))(meta[k]))
+            if k in meta:
+                setattr(u, k, type(getattr(u, k))(meta[k]))
         return u
 
 
@@ -152,61 +165,120 @@ def unit_steady_state(
     return sysb, op, st, steady
 
 
+def _failed(c: int, s: int, b: int, exc: AnalysisError, seconds: float) -> UnitResult:
+    return UnitResult(
+        c,
+        s,
+        b,
+        ok=False,
+        error=str(exc),
+        error_kind=type(exc).__name__,
+        error_at={
+            "phase_deg": exc.where.phase_deg,
+            "time_s": exc.where.time_s,
+            "step": exc.where.step,
+            "detail": exc.detail,
+        },
+        seconds=seconds,
+    )
+
+
+def shared_steady_state_groups(
+    plan: ScanPlan, units: list[tuple[int, int, int]]
+) -> list[list[tuple[int, int, int]]]:
+    """Group units that can share one periodic steady state: the same speed and inclination and the
+    same time step (the cases differ only in their ice tables). Groups keep the order of ``units``."""
+    groups: dict[tuple[int, int, float], list[tuple[int, int, int]]] = {}
+    for c, s, b in units:
+        groups.setdefault((s, b, plan.dt[c][s]), []).append((c, s, b))
+    return list(groups.values())
+
+
+def run_units_group(
+    sysa: SystemArrays,
+    coord_ratios: np.ndarray,
+    plan: ScanPlan,
+    group: list[tuple[int, int, int]],
+    ices: list[IceInput],
+) -> list[UnitResult]:
+    """Compute units of one speed and inclination from one periodic steady state (their time steps are
+    equal, see ``shared_steady_state_groups``), running only the phases of one response period
+    (shaftcheck.scan.symmetry). An AnalysisError fails the unit it belongs to (all of them when it
+    happens in the steady state) and is returned with its location, so that a scan reports every
+    failure rather than stopping at the first. The numbers of a unit do not depend on the group it is
+    computed in."""
+    t0 = time.perf_counter()
+    c0, s, b = group[0]
+    classes = phase_classes_for(sysa, coord_ratios, plan)
+    phases_rad = np.radians(np.asarray(plan.phases_deg, dtype=float))[classes.run]
+    try:
+        sysb, op, _st, steady = unit_steady_state(sysa, coord_ratios, plan, c0, s, b, phases_rad)
+    except AnalysisError as exc:
+        share = (time.perf_counter() - t0) / len(group)
+        return [_failed(c, s_, b_, exc, share) for c, s_, b_ in group]
+    t_steady = time.perf_counter() - t0
+    out = []
+    for k, ((c, _s, _b), ice) in enumerate(zip(group, ices, strict=True)):
+        t1 = time.perf_counter()
+        st = settings_for(plan, c, s)
+        try:
+            batch = ice_batch(sysb, op, st, steady, ice, where(plan, c, s, b))
+        except AnalysisError as exc:
+            out.append(_failed(c, s, b, exc, time.perf_counter() - t1 + t_steady / len(group)))
+            continue
+        steady_steps = steady.steps if k == 0 else 0
+        total_steps = int(batch.steps.sum()) + steady_steps
+        newton = float(batch.newton_iterations.sum() + (steady.newton_iterations if k == 0 else 0))
+        src = np.asarray(classes.source)
+        shift = np.asarray(classes.shift)
+        rb_phase = np.mod(steady.snap_phase[src] + shift, 2 * math.pi)
+        out.append(
+            UnitResult(
+                case_index=c,
+                speed_index=s,
+                beta_index=b,
+                ok=True,
+                spring_max=batch.spring_max[src],
+                spring_min=batch.spring_min[src],
+                time_of_absmax=batch.time_of_absmax[src],
+                beta_max=batch.beta_max[src],
+                beta_min=batch.beta_min[src],
+                prop_speed_min=batch.prop_speed_min[src],
+                motor_speed_min=batch.motor_speed_min[src],
+                motor_torque_max=batch.motor_torque_max[src],
+                phase_actual=rb_phase,
+                stalled=batch.stalled[src],
+                stall_time=batch.stall_time[src],
+                vib_max=steady.vib_max,
+                vib_min=steady.vib_min,
+                dt=st.dt,
+                periodicity=steady.periodicity,
+                newton_per_step=newton / max(total_steps, 1),
+                coupling_max=int(batch.coupling_max.max(initial=0)),
+                steps=total_steps,
+                phases_run=len(classes.run),
+                phase_period_deg=math.degrees(classes.period),
+                seconds=time.perf_counter() - t1 + t_steady / len(group),
+            )
+        )
+    return out
+
+
+def phase_classes_for(sysa: SystemArrays, coord_ratios: np.ndarray, plan: ScanPlan) -> PhaseClasses:
+    """The plan's phases grouped by the response period of the model (every phase its own class when
+    the plan does not mirror)."""
+    phases = [float(x) for x in plan.phases_deg]
+    if not plan.mirror_phases or len(phases) < 2:
+        return phase_classes(phases, 2 * math.pi)
+    step = math.radians(min(np.diff(sorted(phases)))) if len(phases) > 1 else 2 * math.pi
+    return phase_classes(phases, response_period(sysa, coord_ratios, step))
+
+
 def run_unit(
     sysa: SystemArrays, coord_ratios: np.ndarray, plan: ScanPlan, unit: tuple[int, int, int], ice: IceInput
 ) -> UnitResult:
-    """Compute one unit; an AnalysisError is caught and returned as a failed UnitResult (with its
-    location), so a scan reports every failure rather than stopping at the first."""
-    c, s, b = unit
-    t0 = time.perf_counter()
-    phases_rad = np.radians(np.asarray(plan.phases_deg, dtype=float))
-    try:
-        sysb, op, st, steady = unit_steady_state(sysa, coord_ratios, plan, c, s, b, phases_rad)
-        batch = ice_batch(sysb, op, st, steady, ice, where(plan, c, s, b))
-    except AnalysisError as exc:
-        return UnitResult(
-            c,
-            s,
-            b,
-            ok=False,
-            error=str(exc),
-            error_kind=type(exc).__name__,
-            error_at={
-                "phase_deg": exc.where.phase_deg,
-                "time_s": exc.where.time_s,
-                "step": exc.where.step,
-                "detail": exc.detail,
-            },
-            seconds=time.perf_counter() - t0,
-        )
-    total_steps = int(batch.steps.sum()) + steady.steps
-    newton = float(batch.newton_iterations.sum() + steady.newton_iterations)
-    rb_phase = np.mod(steady.snap_phase, 2 * math.pi)
-    return UnitResult(
-        case_index=c,
-        speed_index=s,
-        beta_index=b,
-        ok=True,
-        spring_max=batch.spring_max,
-        spring_min=batch.spring_min,
-        time_of_absmax=batch.time_of_absmax,
-        beta_max=batch.beta_max,
-        beta_min=batch.beta_min,
-        prop_speed_min=batch.prop_speed_min,
-        motor_speed_min=batch.motor_speed_min,
-        motor_torque_max=batch.motor_torque_max,
-        phase_actual=rb_phase,
-        stalled=batch.stalled,
-        stall_time=batch.stall_time,
-        vib_max=steady.vib_max,
-        vib_min=steady.vib_min,
-        dt=st.dt,
-        periodicity=steady.periodicity,
-        newton_per_step=newton / max(total_steps, 1),
-        coupling_max=int(batch.coupling_max.max(initial=0)),
-        steps=total_steps,
-        seconds=time.perf_counter() - t0,
-    )
+    """Compute one unit (``run_units_group`` with a group of one)."""
+    return run_units_group(sysa, coord_ratios, plan, [unit], [ice])[0]
 
 
 def unit_history(

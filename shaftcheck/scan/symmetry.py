@@ -1,0 +1,134 @@
+"""The period of the ice response in the start phase, derived from the model, and the phase classes.
+
+The ice start phase phi0 is the angle of the phase-reference body (the first joint's input yoke, or
+the prime mover) when the first impact occurs. Turning that start by Delta gives the same response —
+the same envelopes, spring by spring — when every position-dependent term of the equations of motion
+is unchanged by turning every body b by rho_b * Delta (rho_b: its mean speed per unit speed of the
+reference body):
+
+* a Cardan joint's map satisfies F(x + k pi) = F(x) + k pi, so each joint needs
+  rho_in * Delta to be a multiple of pi (its input yoke's turn);
+* a prime-mover harmonic A sin(order theta + phase) needs order * rho_m * Delta to be a multiple of
+  2 pi;
+* the ice bending moment on a moving inclination, cos(psi_c) bend_c + sin(psi_c) bend_s with psi_c
+  the propeller angle at the first impact, needs rho_p * Delta to be a multiple of 2 pi;
+* springs, dampers, gears, the propeller law, the torque-speed curve and the speed controller depend
+  on speeds and on twists between bodies of equal mean speed, and the ice torque table on the
+  propeller angle since the first impact: none of them restricts Delta.
+
+The smallest such Delta that is a multiple of the scan's phase step and divides 360 deg is the
+period; only the phases in [0, Delta) are run, and phase phi + k Delta takes the results of phi
+(its reached phase shifted by k Delta). A line without joints, harmonics or bending moment responds
+the same at every start phase, so one phase stands for all. The phases run and the period are stored
+with the scan; tests/test_symmetry.py compares mirrored results with a direct run of every phase.
+
+The mirrored and the direct results differ only by the discretisation of the snapshot landing (a
+shortened time step onto each start phase from the periodic orbit), far below the time step's own
+error.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from shaftcheck.solver.system import (
+    B_KIND,
+    B_RATIO,
+    B_SRC,
+    J_IN,
+    KIND_GEAR,
+    KIND_INDEPENDENT,
+    L_BEND_COORD,
+    L_MOTOR_BODY,
+    L_PHASE_BODY,
+    L_PROP_BODY,
+    SystemArrays,
+)
+
+# how close rho * Delta / pi must come to an integer [-]
+INTEGER_TOLERANCE = 1e-9
+
+
+def body_speed_ratios(sysa: SystemArrays, coord_ratios: np.ndarray) -> np.ndarray:
+    """Mean speed of each body per unit speed of the prime mover (gears divide, joints keep it)."""
+    nb = sysa.body_i.shape[0]
+    out = np.zeros(nb)
+    for b in range(nb):
+        kind = int(sysa.body_i[b, B_KIND])
+        if kind == KIND_INDEPENDENT:
+            out[b] = coord_ratios[int(sysa.body_i[b, 1])]
+        elif kind == KIND_GEAR:
+            out[b] = out[int(sysa.body_i[b, B_SRC])] / sysa.body_f[b, B_RATIO]
+        else:
+            out[b] = out[int(sysa.body_i[b, B_SRC])]
+    return out
+
+
+def _is_multiple(x: float, unit: float) -> bool:
+    k = x / unit
+    return abs(k - round(k)) <= INTEGER_TOLERANCE * max(1.0, abs(k))
+
+
+def response_period(sysa: SystemArrays, coord_ratios: np.ndarray, phase_step: float) -> float:
+    """The period [rad] of the ice response in the start phase (module docstring): the smallest
+    multiple of ``phase_step`` [rad] dividing 2 pi that leaves every position-dependent term
+    unchanged; 2 pi when nothing smaller does."""
+    rho = body_speed_ratios(sysa, coord_ratios)
+    ref = rho[int(sysa.load_i[L_PHASE_BODY])]
+    if ref <= 0:
+        return 2 * math.pi
+    rho = rho / ref
+    n = math.floor(2 * math.pi / phase_step * (1 + 1e-12))
+    conditions: list[tuple[float, float]] = []  # (coefficient of Delta, required unit)
+    for j in range(sysa.joint_i.shape[0]):
+        conditions.append((rho[int(sysa.joint_i[j, J_IN])], math.pi))
+    rho_m = rho[int(sysa.load_i[L_MOTOR_BODY])]
+    for order, amplitude, _phase in np.asarray(sysa.harmonics).reshape(-1, 3):
+        if amplitude != 0.0:
+            conditions.append((order * rho_m, 2 * math.pi))
+    if int(sysa.load_i[L_BEND_COORD]) >= 0:
+        conditions.append((rho[int(sysa.load_i[L_PROP_BODY])], 2 * math.pi))
+    for k in range(1, n + 1):
+        delta = k * phase_step
+        if not _is_multiple(2 * math.pi, delta):
+            continue
+        if all(_is_multiple(c * delta, unit) for c, unit in conditions):
+            return delta
+    return 2 * math.pi
+
+
+@dataclass(frozen=True)
+class PhaseClasses:
+    """Which phases are run and where every phase of the grid takes its results from."""
+
+    period: float  # rad
+    run: list[int]  # indices (into the grid) of the phases that are computed
+    source: list[int]  # for every grid phase, the position in ``run`` of the phase it copies
+    shift: list[float]  # for every grid phase, k * period [rad] added to the reached phase
+
+    @property
+    def mirrored(self) -> int:
+        return len(self.source) - len(self.run)
+
+
+def phase_classes(phases_deg: list[float], period: float) -> PhaseClasses:
+    """Group the grid's phases by their residue modulo the period: the first phase of each residue is
+    run, the later ones copy it (shifted by their difference, a multiple of the period)."""
+    grid = np.radians(np.asarray(phases_deg, dtype=float))
+    run: list[int] = []
+    source: list[int] = []
+    shift: list[float] = []
+    first: dict[int, int] = {}  # residue key -> position in ``run``
+    for i, phi in enumerate(grid):
+        residue = phi - period * math.floor(phi / period + 1e-9)
+        key = round(residue / period * 1e6) % 1_000_000
+        if key not in first:
+            first[key] = len(run)
+            run.append(i)
+        pos = first[key]
+        source.append(pos)
+        shift.append(float(phi - grid[run[pos]]))
+    return PhaseClasses(period=period, run=run, source=source, shift=shift)
