@@ -224,7 +224,7 @@ def make_plan(spec: Spec, line: ShaftLine, quick: bool = False) -> ScanPlan:
     bollard = None
     wb = exc.propeller_bollard_speed(spec)
     if wb is not None:
-        from shaftcheck.solver.dynamics import torque_limit
+        from shaftcheck.solver.system import torque_limit
 
         t_lim, _ = torque_limit(
             wb * gear, np.array(line.prime_mover.torque_curve, dtype=float).reshape(-1, 2)
@@ -254,7 +254,7 @@ def make_plan(spec: Spec, line: ShaftLine, quick: bool = False) -> ScanPlan:
     settings = {
         "coupling": a.coupling,
         "coupling_tol": a.coupling_tol if not quick else max(a.coupling_tol, 1e-6),
-        "tol_q": 1e-15,
+        "tol_q": 1e-14,
         "tol_r": 1e-7,
         "torque_scale": torque_scale,
         "max_newton": 25,
@@ -408,6 +408,18 @@ def _thin(n: int, keep: int) -> np.ndarray:
     return np.unique(np.append(idx, [keep, n - 1]))
 
 
+def richardson_error(peak_dt: float, peak_half_dt: float, order: int = 2) -> float:
+    """Estimated discretisation error of a peak computed at step dt [same unit as the peaks].
+
+    For a method of order p, P(dt) = P* + C dt^p + ..., so P* - P(dt) ~ (P(dt/2) - P(dt)) * 2^p / (2^p - 1)
+    (Richardson extrapolation; Hairer, Norsett & Wanner, Solving ODEs I, II.4). The average-acceleration
+    Newmark method is second order (p = 2: 4/3 of the change on halving the step); the peaks are taken
+    from the step's cubic Hermite interpolant, which is fourth-order accurate between the steps and so
+    keeps the peak second order. Returns the magnitude."""
+    f = 2.0**order
+    return abs(peak_half_dt - peak_dt) * f / (f - 1.0)
+
+
 def post_analyses(
     line: ShaftLine, plan: ScanPlan, scan: ScanResult, dt_check: bool = True, coupling_check: bool = True
 ) -> dict[str, Any]:
@@ -417,7 +429,9 @@ def post_analyses(
       consistency check: the recomputed peak equals the scan's to round-off (same code, same state);
     * band amplitudes (0–150, 150–500, > 500 Hz) of every spring's torque at its worst point for each
       inclination;
-    * dt-halving: the worst points rerun at dt/2, relative change of the peak torque;
+    * dt-halving: the worst points rerun at dt/2, relative change of the peak torque and the
+      estimated discretisation error of the peak at the plan's dt (Richardson, see
+      :func:`richardson_error`);
     * coupling: the worst points rerun with the other coupling scheme (monolithic vs staggered) at the
       same tolerance, and with the staggered scheme at tolerance 1e-6, relative change of the peak.
     Returns a JSON-ready dict (SI, no NaN)."""
@@ -438,7 +452,7 @@ def post_analyses(
         h = _history_at(line, plan, inputs, (c, sp, b), plan.phases_deg[p])
         for s in springs:
             scan_peak = float(peak[c, sp, b, p, s])
-            hist_peak = float(np.max(np.abs(h.spring_torque[:, s])))
+            hist_peak = float(h.peak_abs[s])
             consistency = max(consistency, abs(hist_peak - scan_peak) / max(scan_peak, 1.0))
         k_peak = int(np.argmax(np.abs(h.spring_torque[:, springs[0]])))
         idx = _thin(h.t.size, k_peak)
@@ -499,13 +513,14 @@ def post_analyses(
             p2 = copy.deepcopy(plan)
             p2.dt[c][sp] = plan.dt[c][sp] / 2
             h = _history_at(line, plan, inputs, (c, sp, b), plan.phases_deg[p], plan_override=p2)
-            val = float(max(np.max(np.abs(h.spring_torque[:, s])) for s in springs))
+            val = float(max(h.peak_abs[s] for s in springs))
             checks["dt_halving"].append(
                 {
                     **label,
                     "dt": plan.dt[c][sp],
                     "peak_half_dt": val,
                     "relative_change": abs(val - base) / max(base, 1.0),
+                    "estimated_error": richardson_error(base, val) / max(base, 1.0),
                 }
             )
         if coupling_check and dyn:
@@ -519,7 +534,7 @@ def post_analyses(
                 p2.settings["coupling"] = scheme
                 p2.settings["coupling_tol"] = tol
                 h = _history_at(line, plan, inputs, (c, sp, b), plan.phases_deg[p], plan_override=p2)
-                val = float(max(np.max(np.abs(h.spring_torque[:, s])) for s in springs))
+                val = float(max(h.peak_abs[s] for s in springs))
                 checks["coupling"].append(
                     {
                         **label,
@@ -537,6 +552,7 @@ def post_analyses(
         "convergence": {
             **checks,
             "history_vs_scan_max_relative": consistency,
+            "estimated_error_max": max((r["estimated_error"] for r in checks["dt_halving"]), default=None),
             "periodicity_max": float(scan.periodicity[ok].max(initial=0.0)),
             "newton_per_step_mean": float(scan.newton_per_step[ok].mean()) if ok.any() else 0.0,
             "coupling_iterations_max": int(scan.coupling_max[ok].max(initial=0)),
@@ -673,4 +689,6 @@ def simulate_point(
         work_in=cum(pin),
         stalled=h.stalled,
         settings={**st, "dt": p.dt[0][0]},
+        spring_max=h.spring_max,
+        spring_min=h.spring_min,
     )

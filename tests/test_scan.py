@@ -80,7 +80,7 @@ def test_single_point_equals_batch(small):
     assert full_plan.f_max == plan.f_max
     for k in range(len(line.springs)):
         batch_peak = res.peak_abs()[c, s, 0, p, k]
-        single_peak = float(np.max(np.abs(tr.spring_torque[:, k])))
+        single_peak = tr.peaks()["springs"][line.springs[k].name]["peak_abs"]
         assert abs(single_peak - batch_peak) <= 1e-9 * batch_peak
 
 

@@ -1366,6 +1366,14 @@ class DossierBuilder:
                     else f"at most {conv.get('coupling_iterations_max', '–')} per step",
                 ],
                 [
+                    "discretisation error",
+                    "estimated error of the worst peaks at the automatic step: at most "
+                    f"{sci(conv.get('estimated_error_max'))} of the peak (Richardson, from the Δt/2 reruns "
+                    "below)"
+                    if conv.get("estimated_error_max") is not None
+                    else "not estimated (no Δt/2 reruns in the results document)",
+                ],
+                [
                     "histories against the scan",
                     "the recomputed worst-case peaks differ from the scanned ones by at most "
                     f"{sci(conv.get('history_vs_scan_max_relative'))} (relative)",
@@ -1375,7 +1383,9 @@ class DossierBuilder:
         dth = list(conv.get("dt_halving", []) or [])
         t_dt = (
             self.n.table(
-                "Time-step check: the worst points rerun at Δt/2; relative change of the peak torque.",
+                "Time-step check: the worst points rerun at Δt/2; relative change of the peak torque and "
+                "the estimated discretisation error of the peak at Δt (Richardson: 4/3 of the change, the "
+                "method being second order).",
                 [
                     "components",
                     "grid point",
@@ -1383,6 +1393,7 @@ class DossierBuilder:
                     "peak [kN·m]",
                     "peak at Δt/2 [kN·m]",
                     "relative change",
+                    "estimated error",
                 ],
                 [
                     [
@@ -1392,6 +1403,7 @@ class DossierBuilder:
                         knm(r.get("peak"), 6),
                         knm(r.get("peak_half_dt"), 6),
                         sci(r.get("relative_change")),
+                        sci(r.get("estimated_error")),
                     ]
                     for r in dth
                 ],
