@@ -438,7 +438,7 @@ def test_inclination_rule_for_callers_outside_the_file() -> None:
 
 def test_solver_still_refuses_a_dynamic_joint_started_at_zero_inclination() -> None:
     # the spec no longer lets beta0 = 0 through for a dynamic joint; the solver's own guard stays: a plan
-    # edited to beta0 = 0 gives a typed InclinationRangeError at the first step, naming the point
+    # edited to beta0 = 0 gives a typed InclinationRangeError at the start (step 0), naming the point
     spec = load_spec_text(SPEC, "vessel.yaml")
     line = build_model(spec)
     p = small_plan(make_plan(spec, line), speeds=(0,), phases=(0.0,))

@@ -194,7 +194,8 @@ def test_stalled_propeller_is_flagged_in_the_scan_result_and_the_verdict() -> No
 def test_partly_failed_scan_keeps_the_good_points_and_reports_analysis_failed() -> None:
     # a dynamic joint scanned at 0 and 5 deg: the 0-deg units fail (typed), the 5-deg ones compute.
     # The spec refuses beta0 = 0 for a dynamic joint (tests/test_reliability_models.py), so the plan is
-    # edited behind its back: the solver must still fail typed, at the first step, before the ice
+    # edited behind its back: the solver must still fail typed, at the start (t = 0, step 0), before
+    # the ice
     spec = load_spec_text(SPEC, "vessel.yaml")
     line = build_model(spec)
     full = make_plan(spec, line)
@@ -205,7 +206,7 @@ def test_partly_failed_scan_keeps_the_good_points_and_reports_analysis_failed() 
     assert [f["beta0_deg"] for f in result.failures] == [0.0, 0.0]
     for f in result.failures:  # structured location: before the ice (no phase), at step 0
         assert f["kind"] == "InclinationRangeError" and f["phase_deg"] is None and f["step"] == 0
-        assert 0.0 < f["time_s"] <= plan.dt[0][0] * (1 + 1e-12)
+        assert f["time_s"] == 0.0
         assert f["detail"].startswith("a joint inclination left (0, 45) deg: joint 'UJ1' reached")
         at = PointInfo(f["case"], f["speed_rpm"], None, f["beta0_deg"], f["time_s"], f["step"]).describe()
         assert f["message"] == f"inclination out of range: {f['detail']} [{at}]"
@@ -227,14 +228,16 @@ def test_partly_failed_scan_keeps_the_good_points_and_reports_analysis_failed() 
 # the static equilibrium before the run
 
 
-def test_static_equilibrium_failure_names_the_grid_point_and_the_coordinate() -> None:
-    # forced: a zero tolerance on the Newton correction can never be met, so the static equilibrium
-    # before the run (shaftcheck.solver.run.static_start) gives up after its 50 iterations. The error
-    # must say where (case, speed, beta0) and what (the residual and the coordinate it sits on).
+def test_static_equilibrium_failure_names_the_grid_point_and_the_coordinate(monkeypatch) -> None:
+    # forced: one Newton iteration from the untwisted line cannot reach the equilibrium, so the static
+    # equilibrium before the run (shaftcheck.solver.run.static_start) gives up. The error must say where
+    # (case, speed, beta0) and what (the residual and the coordinate it sits on).
+    import shaftcheck.solver.run as solver_run
+
     spec = load_spec_text(SPEC, "vessel.yaml")
     line = build_model(spec)
     plan = small_plan(make_plan(spec, line))
-    plan.settings["tol_q"] = 0.0
+    monkeypatch.setattr(solver_run, "STATIC_MAX_ITER", 1)
     result = run_scan(line, plan, executor="serial")
     assert not result.ok.any() and len(result.failures) == plan.n_units
     names = {b.name for b in line.bodies}

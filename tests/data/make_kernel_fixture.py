@@ -3,8 +3,9 @@
 The fixtures were written by the *first* solver kernel (SOLVER_VERSION 1, per-phase generic evaluation,
 commit d5beb28) before it was replaced by the lockstep kernel:
 
-* ``kernel_v1_converged.npz`` (``--tight``): Newton tolerances 1e-13 rad and 1e-12 relative, so that the
-  numbers are the converged Newmark solution of the first kernel's equations, not its iteration error;
+* ``kernel_v1_converged.npz`` (``--tight``): Newton tolerances 1e-16 rad and 1e-16 relative, i.e. the
+  Newton iteration runs until round-off stops it (its iteration cap), so that the numbers are the
+  converged Newmark solution of the first kernel's equations, not its iteration error;
 * ``kernel_v1_as_shipped.npz``: the plan's own tolerances (1e-9 rad, 1e-7 relative) as the first kernel
   ran them. The two differ by up to 3.8e-8 of a spring's peak torque: that is the first kernel's
   iteration error at its shipped tolerances (its spring torques came from the evaluation before the
@@ -48,9 +49,28 @@ from shaftcheck.resources import examples_dir  # noqa: E402
 from shaftcheck.scan.unit import run_unit  # noqa: E402
 from shaftcheck.spec import load_spec  # noqa: E402
 
+# the recorded march histories: tests/solver_models.joint_line with these arguments (dynamic beta)
+MARCH_MODELS = {
+    "joint_dynamic_torque": {"control": "torque", "c1": 2e3, "c2": 1e3, "c_beta": 2e4, "q0": 2e4},
+    "joint_dynamic_pi": {
+        "control": "speed",
+        "kp": 2e5,
+        "ki": 4e5,
+        "c1": 2e3,
+        "c2": 1e3,
+        "c_beta": 2e4,
+        "q0": 2e4,
+    },
+}
+
 # (example, case indices, speed selector, beta indices, phases [deg])
 POINTS = {
-    "polar_tug": ([0, 1, 2, 3], ("first", "resonance", "mcr"), [0, 2], [0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0]),
+    "polar_tug": (
+        [0, 1, 2, 3],
+        ("first", "resonance", "mcr"),
+        [0, 2],
+        [0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0],
+    ),
     "baltic_diesel_geared": ([0, 2], ("first", "bollard"), [0], [0.0, 60.0, 120.0, 180.0, 240.0, 300.0]),
     "pc5_ducted": ([0, 3], ("resonance", "bollard"), [0], [0.0, 90.0, 200.0]),
 }
@@ -114,8 +134,8 @@ def main() -> None:
     for name in POINTS:
         line, plan = reduced_plan(name)
         if args.tight:
-            plan.settings["tol_q"] = 1e-13
-            plan.settings["tol_r"] = 1e-12
+            plan.settings["tol_q"] = 1e-16
+            plan.settings["tol_r"] = 1e-16
         plans[name] = plan.to_dict()
         inputs = scan_inputs(line, plan)
         for u in plan.units():
@@ -129,16 +149,13 @@ def main() -> None:
             print(f"{key}: peak {np.max(np.maximum(r.spring_max, -r.spring_min)):.6g} N*m, steps {r.steps}")
     # march histories of the theory.md 3.5 joint model
     sys.path.insert(0, str(HERE.parent / "tests"))
-    from solver_models import joint_line  # noqa: E402
+    from solver_models import joint_line
 
     from shaftcheck.model.compiled import system_arrays
     from shaftcheck.solver.run import march
     from shaftcheck.solver.system import IceInput
 
-    for label, kw in {
-        "joint_dynamic_torque": {"control": "torque", "c1": 2e3, "c2": 1e3, "c_beta": 2e4, "q0": 2e4},
-        "joint_dynamic_pi": {"control": "speed", "kp": 2e5, "ki": 4e5, "c1": 2e3, "c2": 1e3, "c_beta": 2e4, "q0": 2e4},
-    }.items():
+    for label, kw in MARCH_MODELS.items():
         line = joint_line(**kw)
         sysa = system_arrays(line)
         sysa = sysa.with_loads(t_ff=2e4)
@@ -151,7 +168,7 @@ def main() -> None:
         phi = np.linspace(0.0, 4 * math.pi, 1441)
         torque = 3e4 * np.clip(np.sin(4 * phi), 0.0, None) * (phi < 3 * math.pi)
         ice = IceInput(phi[1] - phi[0], torque, 0.3 * torque, -0.2 * torque)
-        tol = (1e-13, 1e-12) if args.tight else (1e-12, 1e-6)
+        tol = (1e-16, 1e-16) if args.tight else (1e-12, 1e-6)
         hist, _ = march(sysa, q0, v0, 2e-4, 3000, coupling="staggered", ice=ice, tol_q=tol[0], tol_r=tol[1])
         arrays[f"march/{label}/t"] = hist.t
         arrays[f"march/{label}/spring_torque"] = hist.spring_torque
