@@ -14,7 +14,8 @@ Importing this package configures numba once, before any kernel is compiled (doc
   cache is keyed by a hash of the content of all the solver's source files, instead of each file's
   path and modification time: a new virtual environment with the same solver reuses it, and a change
   to any kernel file (which numba's own scheme would miss when a kernel calls into another file)
-  compiles everything again. Numba itself keys each entry by its version and the processor. When
+  compiles everything again. Numba itself keys each entry by its version and the processor. The
+  kernels of the eight most recently used solver versions are kept; older ones are removed. When
   that directory cannot be created or written, numba's own rules apply (next to the source if
   writable, else its user-wide cache).
 """
@@ -34,6 +35,27 @@ def cache_directory() -> Path:
         return Path(explicit)
     base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
     return Path(base) / "shaftcheck" / "numba"
+
+
+# compiled kernels of this many solver versions are kept side by side (each a few MB)
+KEEP_SOLVER_VERSIONS = 8
+
+
+def _prune_old_kernels(current: Path) -> None:
+    """Mark ``current`` as used now and remove the kernel directories of all but the
+    KEEP_SOLVER_VERSIONS most recently used solver versions (best effort: another process may be
+    using or removing one at the same moment, which only costs it a compilation)."""
+    import shutil
+
+    try:
+        os.utime(current)
+        siblings = [d for d in current.parent.iterdir() if d.is_dir() and len(d.name) == len(current.name)]
+        siblings.sort(key=lambda d: d.stat().st_mtime, reverse=True)
+    except OSError:
+        return
+    for old in siblings[KEEP_SOLVER_VERSIONS:]:
+        if old != current:
+            shutil.rmtree(old, ignore_errors=True)
 
 
 def _configure_vector_width() -> None:
@@ -72,6 +94,7 @@ def _install_cache_locator() -> None:
         probe.unlink()
     except OSError:
         return  # not writable: numba's own locators apply
+    _prune_old_kernels(root)
 
     class ContentCacheLocator(caching._CacheLocator):
         """Cache files of a shaftcheck kernel module in ``root/<solver hash>/<module>``."""

@@ -39,8 +39,10 @@ STATIC_MAX_ITER = 50
 # bump when results of an unchanged input may change (cache key)
 SOLVER_VERSION = "2"
 
-# lanes advanced in lockstep per batch: a multiple of 16 (the vector loops run 4 doubles x 4 unrolled)
-LANES = 32
+# lanes advanced in lockstep per batch: a multiple of 16 (the vector loops run 4 doubles x 4 unrolled).
+# The per-step work that is not per lane (index tables, loop set-up) is shared by the batch: on the
+# main example 128 lanes cost about half as much per phase-step as 32 (benchmarks/bench_lanes.py)
+LANES = 128
 
 BETA_MAX = rc.BETA_MAX
 

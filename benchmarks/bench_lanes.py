@@ -1,0 +1,66 @@
+"""Cost per phase-step of one grid point of the main example against the number of lanes (phases
+advanced in lockstep), and of the single-lane periodic steady state per step.
+
+    python benchmarks/bench_lanes.py [--speed-index 17] [--widths 16,32,64,128,256,368] [--repeat 5]
+
+Each width is timed ``--repeat`` times on the same 360 snapshots (the minimum and the median are
+printed: the machine's other load only ever adds time). The envelopes are the same bits at every
+width (tests/test_lanemath.py), so only the time changes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+from _common import print_facts
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--speed-index", type=int, default=17)
+    ap.add_argument("--widths", default="16,32,64,128,256,368")
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args()
+
+    from shaftcheck.model import build_model
+    from shaftcheck.pipeline import make_plan, scan_inputs
+    from shaftcheck.scan.unit import settings_for, unit_steady_state
+    from shaftcheck.solver.run import ice_batch
+    from shaftcheck.spec import load_spec
+
+    spec = load_spec(Path(__file__).resolve().parent.parent / "examples" / "polar_tug.yaml")
+    line = build_model(spec)
+    plan = make_plan(spec, line)
+    inputs = scan_inputs(line, plan)
+    c, s, b = 0, args.speed_index, 1
+    phases = np.radians(np.arange(0.0, 360.0, 1.0))
+    unit_steady_state(inputs.system, inputs.coord_ratios, plan, c, s, b, phases[:1])  # compile or load
+    t0 = time.perf_counter()
+    sysb, op, _st, steady = unit_steady_state(inputs.system, inputs.coord_ratios, plan, c, s, b, phases)
+    t_steady = time.perf_counter() - t0
+    st = settings_for(plan, c, s)
+    ice = inputs.ice[(c, b)]
+    print_facts()
+    print(
+        f"      point: case {plan.cases[c].case}, {plan.speeds[s].rpm:.1f} rpm, beta0 "
+        f"{np.degrees(plan.betas[b]):.0f} deg, 360 phases, dt {st.dt:.4e} s"
+    )
+    print(f"steady state: {t_steady:.2f} s, {t_steady / steady.steps * 1e6:.2f} us per step (one lane)")
+    for width in (int(w) for w in args.widths.split(",")):
+        times = []
+        for _ in range(args.repeat):
+            t0 = time.perf_counter()
+            batch = ice_batch(sysb, op, st, steady, ice, lanes=width)
+            times.append((time.perf_counter() - t0) / batch.steps.sum() * 1e9)
+        print(
+            f"  {width:4d} lanes: {min(times):6.0f} ns per phase-step (median {np.median(times):.0f}); "
+            f"{batch.batch_iterations / batch.batch_steps:.2f} residual evaluations and "
+            f"{batch.matrices_formed / batch.batch_steps:.3f} matrices per step"
+        )
+
+
+if __name__ == "__main__":
+    main()
