@@ -82,6 +82,21 @@ def test_harmonic_orders_and_gears_set_the_period():
     assert math.degrees(response_period(sa45, ratios, ONE_DEG)) == pytest.approx(360.0)
 
 
+def test_a_joint_held_straight_sets_no_period():
+    """The main example with both joints held at beta = 0 (the linear chain of benchmark (b)): the
+    joints are rigid connections, so every start phase responds alike."""
+    from shaftcheck.model.compiled import coordinate_speed_ratios
+
+    spec = load_spec_text(_text("polar_tug"), "model.yaml")
+    line = build_model(spec)
+    straight = replace(line, joints=tuple(replace(j, beta0=0.0, dynamic=False) for j in line.joints))
+    tilted = replace(line, joints=tuple(replace(j, dynamic=False) for j in line.joints))
+    for model, period in ((straight, 1.0), (tilted, 180.0)):
+        sa = system_arrays(model)
+        got = response_period(sa, coordinate_speed_ratios(model), ONE_DEG)
+        assert math.degrees(got) == pytest.approx(period)
+
+
 def test_phase_classes_copy_each_phase_from_its_residue():
     c = phase_classes([0.0, 30.0, 90.0, 180.0, 210.0, 300.0], math.pi)
     assert c.run == [0, 1, 2, 5] and c.mirrored == 2

@@ -7,7 +7,8 @@ is unchanged by turning every body b by rho_b * Delta (rho_b: its mean speed per
 reference body):
 
 * a Cardan joint's map satisfies F(x + k pi) = F(x) + k pi, so each joint needs
-  rho_in * Delta to be a multiple of pi (its input yoke's turn);
+  rho_in * Delta to be a multiple of pi (its input yoke's turn); a joint held at beta = 0 is a rigid
+  connection (F(x, 0) = x) and needs nothing;
 * a prime-mover harmonic A sin(order theta + phase) needs order * rho_m * Delta to be a multiple of
   2 pi;
 * the ice bending moment on a moving inclination, cos(psi_c) bend_c + sin(psi_c) bend_s with psi_c
@@ -38,6 +39,8 @@ from shaftcheck.solver.system import (
     B_KIND,
     B_RATIO,
     B_SRC,
+    J_BCOORD,
+    J_BETA,
     J_IN,
     KIND_GEAR,
     KIND_INDEPENDENT,
@@ -84,6 +87,8 @@ def response_period(sysa: SystemArrays, coord_ratios: np.ndarray, phase_step: fl
     n = math.floor(2 * math.pi / phase_step * (1 + 1e-12))
     conditions: list[tuple[float, float]] = []  # (coefficient of Delta, required unit)
     for j in range(sysa.joint_i.shape[0]):
+        if int(sysa.joint_i[j, J_BCOORD]) < 0 and sysa.joint_f[j, J_BETA] == 0.0:
+            continue  # held straight: F(x, 0) = x, the joint is a rigid connection
         conditions.append((rho[int(sysa.joint_i[j, J_IN])], math.pi))
     rho_m = rho[int(sysa.load_i[L_MOTOR_BODY])]
     for order, amplitude, _phase in np.asarray(sysa.harmonics).reshape(-1, 3):
