@@ -1,5 +1,6 @@
 """Benchmark (c), DESIGN §8: serial against processes against a Dask LocalCluster on the same scan
-(the main example on a reduced grid), with the check that the three give bit-identical arrays.
+(the main example on a reduced grid), with the check that the three give bit-identical arrays, and the
+scaling efficiency T_serial / (2 T_parallel) on two workers (worker start-up included).
 
     python benchmarks/bench_executors.py [--speeds 4] [--phases 60]
 """
@@ -35,11 +36,19 @@ def main() -> None:
     p.dt = [[row[i] for i in idx] for row in plan.dt]
     p.phases_deg = [i * 360.0 / args.phases for i in range(args.phases)]
     results = {}
+    wall = {}
     print_facts()
+    run_scan(line, p, executor="serial")  # compile (or load) the kernels before timing anything
     for ex in ("serial", "processes", "dask"):
         t0 = time.perf_counter()
         results[ex] = run_scan(line, p, executor=ex, workers=None if ex == "serial" else 2)
-        print(f"{ex:>10}: {time.perf_counter() - t0:7.2f} s for {p.n_units} units x {args.phases} phases")
+        wall[ex] = time.perf_counter() - t0
+        eff = (
+            ""
+            if ex == "serial"
+            else f"; scaling efficiency on 2 workers {wall['serial'] / (2 * wall[ex]):.2f}"
+        )
+        print(f"{ex:>10}: {wall[ex]:7.2f} s for {p.n_units} units x {args.phases} phases{eff}")
     same = all(
         np.array_equal(getattr(results["serial"], f), getattr(results[e], f))
         for e in ("processes", "dask")

@@ -1,5 +1,6 @@
 """Benchmark (a), DESIGN §8: the full default scan of the main example (all cases x full speed range x 360
-phases x 3 inclinations, dynamic beta): wall time, peak RSS, number of points, phase-steps per second.
+phases x 3 inclinations, dynamic beta): wall time, peak RSS, number of points, phase-steps per second and
+the cost per phase-step and core (target: <= 150 ns).
 
     python benchmarks/bench_full_scan.py [--executor processes] [--workers N] [--fraction F]
 
@@ -61,6 +62,12 @@ def main() -> None:
             f"extrapolated: {wall * n_total / plan.n_units:.0f} s for the whole plan of {n_total} units "
             f"(linear in the number of units)"
         )
+    workers = int(res.meta["run"]["workers"]) if args.executor != "serial" else 1
+    cpu = float(res.seconds.sum())
+    print(
+        f"  per phase-step and core: {wall * workers / steps * 1e9:.0f} ns (wall x {workers} workers / "
+        f"phase-steps); {cpu / steps * 1e9:.0f} ns of unit compute time (sum of the units' seconds)"
+    )
     print(f"   peak RSS: {peak_rss_mib():.0f} MiB (largest process)")
     print(f"   failures: {len(res.failures)}, stalled phases: {int(res.stalled.sum())}")
 

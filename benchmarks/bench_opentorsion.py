@@ -8,6 +8,10 @@ both tools, and the case 1 ice torque applied along time at that constant speed 
 time-following table mode, since dsim cannot follow the propeller angle).
 
     python benchmarks/bench_opentorsion.py [--rpm 507] [--phases 360]
+
+Two shaftcheck timings are printed: every phase run in lockstep (the kernel's own speed), and the
+scan's way, where the response period derived from the model (shaftcheck.scan.symmetry) shows that
+on this linear line every start phase responds alike, so one phase is run and copied.
 """
 
 from __future__ import annotations
@@ -82,6 +86,21 @@ def main() -> None:
     batch = ice_batch(sysa, op, st, steady, ice, ice_time_speed=w)
     t_ours = time.perf_counter() - t0
     steps = int(batch.steps.sum())
+    # ---- shaftcheck as the scan runs it: the response period in the start phase, derived from the
+    # model (shaftcheck.scan.symmetry): no joint terms, harmonics or bending coordinate -> every phase
+    # responds alike, one phase is run and the others copy it
+    from shaftcheck.scan.symmetry import phase_classes, response_period
+
+    period = response_period(sysa, ratios, float(phases[1] - phases[0]))
+    classes = phase_classes(list(np.degrees(phases)), period)
+    t0 = time.perf_counter()
+    steady_sym = steady_state(sysa, op, st, phases[classes.run])
+    batch_sym = ice_batch(sysa, op, st, steady_sym, ice, ice_time_speed=w)
+    t_sym = time.perf_counter() - t0
+    sym_same = float(
+        np.max(np.abs(batch_sym.spring_max[np.asarray(classes.source)] - batch.spring_max))
+        / np.max(np.abs(batch.spring_max))
+    )
 
     # ---- openTorsion: the same linear chain (coordinates = independent bodies), same dt
     M, C, K = linear_matrices(line, 0.0, 0.0)
@@ -127,7 +146,15 @@ def main() -> None:
         f" shaftcheck: {t_ours:.3f} s for {args.phases} phases ({steps / t_ours / 1e6:.2f} M phase-steps/s)"
     )
     print(f"openTorsion: {t_ot:.3f} s for {args.phases} dsim runs")
-    print(f"      ratio: shaftcheck is {t_ot / t_ours:.2f}x {'faster' if t_ot > t_ours else 'slower'}")
+    print(
+        f"      ratio: shaftcheck is {t_ot / t_ours:.2f}x "
+        f"{'faster' if t_ot > t_ours else 'slower'} (all phases run)"
+    )
+    print(
+        f"   symmetry: response period {math.degrees(period):g} deg -> {len(classes.run)} phase(s) run, "
+        f"{t_sym:.3f} s, {t_ot / t_sym:.0f}x faster than openTorsion; copies equal the direct runs to "
+        f"{sym_same:.1e} of the peak"
+    )
     print(f"  agreement: max |peak difference| / peak = {agree:.2e} over {m} shafts")
 
 
