@@ -360,19 +360,31 @@ BANDS_HZ = ((0.0, 150.0), (150.0, 500.0), (500.0, math.inf))
 MAX_HISTORY_POINTS = 2000
 
 
-def _history_at(
-    line: ShaftLine,
+def _histories(
     plan: ScanPlan,
     inputs: ScanInputs,
-    unit: tuple[int, int, int],
-    phase_deg: float,
-    plan_override: ScanPlan | None = None,
-):
-    from shaftcheck.scan.unit import unit_history
+    requests: list[tuple[tuple[int, int, int], float, ScanPlan | None]],
+) -> list:
+    """Full time histories of (unit, phase [deg], plan or None for ``plan``) requests, in their order.
 
-    p = plan_override or plan
-    c, _, b = unit
-    return unit_history(inputs.system, inputs.coord_ratios, p, unit, phase_deg, inputs.ice[(c, b)])
+    The requests of one unit and one plan share one periodic steady state, snapshotted at all their
+    phases: the trajectory before the ice does not depend on the phases it is snapshotted at (each
+    snapshot is a side branch), so every history is bit for bit the one a run of its phase alone gives."""
+    from shaftcheck.scan.unit import unit_steady_state, where
+    from shaftcheck.solver.run import ice_history
+
+    groups: dict[tuple[tuple[int, int, int], int], list[int]] = {}
+    for i, (unit, _phase, p) in enumerate(requests):
+        groups.setdefault((tuple(unit), id(p)), []).append(i)
+    out: list = [None] * len(requests)
+    for (unit, _), members in groups.items():
+        p = requests[members[0]][2] or plan
+        c, s, b = unit
+        phases = np.radians(np.array([requests[i][1] for i in members], dtype=float))
+        sysb, op, st, steady = unit_steady_state(inputs.system, inputs.coord_ratios, p, c, s, b, phases)
+        for k, i in enumerate(members):
+            out[i] = ice_history(sysb, op, st, steady, k, inputs.ice[(c, b)], where=where(p, c, s, b))
+    return out
 
 
 def band_amplitudes(t: np.ndarray, torque: np.ndarray) -> list[float]:
@@ -446,10 +458,60 @@ def post_analyses(
         w = scan.worst(s)
         key = (w["case_index"], w["speed_index"], w["beta_index"], w["phase_index"])
         worst_points.setdefault(key, []).append(s)
+    worst = sorted(worst_points.items())
+    # the band amplitudes are taken at the worst point of each spring for each inclination
+    band_points: list[tuple[int, int, int, int, int]] = []  # (spring, c, sp, b, p)
+    for s in range(len(names)):
+        for b in range(len(plan.betas)):
+            vals = np.where(scan.ok[:, :, b, None], peak[:, :, b, :, s], -np.inf)
+            c, sp, p = (int(i) for i in np.unravel_index(int(np.argmax(vals)), vals.shape))
+            if np.isfinite(vals[c, sp, p]):
+                band_points.append((s, c, sp, b, p))
+    # the reruns of the checks: dt/2 at each worst point; the other coupling scheme at the plan's
+    # tolerance and the staggered scheme at the quick tolerance (each variant once, never the plan's own)
+    dt_plans: dict[tuple[int, int], ScanPlan] = {}
+    if dt_check:
+        for (c, sp, _b, _p), _springs in worst:
+            if (c, sp) not in dt_plans:
+                dt_plans[(c, sp)] = copy.deepcopy(plan)
+                dt_plans[(c, sp)].dt[c][sp] = plan.dt[c][sp] / 2
+    variants: list[tuple[str, float]] = []
+    if coupling_check and dyn:
+        own = (plan.settings["coupling"], plan.settings["coupling_tol"])
+        other = ("monolithic" if own[0] == "staggered" else "staggered", own[1])
+        variants = [other] + [v for v in [("staggered", 1e-6)] if v not in (own, other)]
+    coupling_plans: dict[tuple[str, float], ScanPlan] = {}
+    for scheme, tol in variants:
+        coupling_plans[(scheme, tol)] = copy.deepcopy(plan)
+        coupling_plans[(scheme, tol)].settings["coupling"] = scheme
+        coupling_plans[(scheme, tol)].settings["coupling_tol"] = tol
+    # every history at once, so that the runs of one unit and plan share one steady state
+    requests: list[tuple[tuple[int, int, int], float, ScanPlan | None]] = []
+    position: dict[tuple, int] = {}
+
+    def want(key: tuple, unit: tuple[int, int, int], phase: float, p_: ScanPlan | None) -> None:
+        if key not in position:
+            position[key] = len(requests)
+            requests.append((unit, phase, p_))
+
+    for (c, sp, b, p), _springs in worst:
+        want(("base", c, sp, b, p), (c, sp, b), plan.phases_deg[p], None)
+    for _s, c, sp, b, p in band_points:
+        want(("base", c, sp, b, p), (c, sp, b), plan.phases_deg[p], None)
+    for (c, sp, b, p), _springs in worst:
+        if dt_check:
+            want(("dt", c, sp, b, p), (c, sp, b), plan.phases_deg[p], dt_plans[(c, sp)])
+        for v in variants:
+            want(("coupling", v, c, sp, b, p), (c, sp, b), plan.phases_deg[p], coupling_plans[v])
+    computed = _histories(plan, inputs, requests)
+
+    def history(key: tuple):
+        return computed[position[key]]
+
     histories = []
     consistency = 0.0
-    for (c, sp, b, p), springs in sorted(worst_points.items()):
-        h = _history_at(line, plan, inputs, (c, sp, b), plan.phases_deg[p])
+    for (c, sp, b, p), springs in worst:
+        h = history(("base", c, sp, b, p))
         for s in springs:
             scan_peak = float(peak[c, sp, b, p, s])
             hist_peak = float(h.peak_abs[s])
@@ -480,26 +542,20 @@ def post_analyses(
             }
         )
     # band amplitudes at the worst point of each spring for each inclination
-    bands = {name: [] for name in names}
-    for s, name in enumerate(names):
-        for b in range(len(plan.betas)):
-            vals = np.where(scan.ok[:, :, b, None], peak[:, :, b, :, s], -np.inf)
-            c, sp, p = (int(i) for i in np.unravel_index(int(np.argmax(vals)), vals.shape))
-            if not np.isfinite(vals[c, sp, p]):
-                continue
-            h = _history_at(line, plan, inputs, (c, sp, b), plan.phases_deg[p])
-            amps = band_amplitudes(h.t, h.spring_torque[:, s])
-            bands[name].append(
-                {
-                    "beta0_deg": math.degrees(plan.betas[b]),
-                    "case": plan.cases[c].case,
-                    "speed_rpm": plan.speeds[sp].rpm,
-                    "phase_deg": plan.phases_deg[p],
-                    "amplitudes": amps,
-                }
-            )
+    bands: dict[str, list] = {name: [] for name in names}
+    for s, c, sp, b, p in band_points:
+        h = history(("base", c, sp, b, p))
+        bands[names[s]].append(
+            {
+                "beta0_deg": math.degrees(plan.betas[b]),
+                "case": plan.cases[c].case,
+                "speed_rpm": plan.speeds[sp].rpm,
+                "phase_deg": plan.phases_deg[p],
+                "amplitudes": band_amplitudes(h.t, h.spring_torque[:, s]),
+            }
+        )
     checks: dict[str, Any] = {"dt_halving": [], "coupling": []}
-    for (c, sp, b, p), springs in sorted(worst_points.items()):
+    for (c, sp, b, p), springs in worst:
         base = float(max(peak[c, sp, b, p, s] for s in springs))
         label = {
             "case": plan.cases[c].case,
@@ -510,9 +566,7 @@ def post_analyses(
             "peak": base,
         }
         if dt_check:
-            p2 = copy.deepcopy(plan)
-            p2.dt[c][sp] = plan.dt[c][sp] / 2
-            h = _history_at(line, plan, inputs, (c, sp, b), plan.phases_deg[p], plan_override=p2)
+            h = history(("dt", c, sp, b, p))
             val = float(max(h.peak_abs[s] for s in springs))
             checks["dt_halving"].append(
                 {
@@ -523,27 +577,18 @@ def post_analyses(
                     "estimated_error": richardson_error(base, val) / max(base, 1.0),
                 }
             )
-        if coupling_check and dyn:
-            # the other scheme at the plan's tolerance, and the staggered scheme at the quick tolerance
-            # (each variant once, and never the plan's own setting again)
-            own = (plan.settings["coupling"], plan.settings["coupling_tol"])
-            other = ("monolithic" if own[0] == "staggered" else "staggered", own[1])
-            variants = [other] + [v for v in [("staggered", 1e-6)] if v not in (own, other)]
-            for scheme, tol in variants:
-                p2 = copy.deepcopy(plan)
-                p2.settings["coupling"] = scheme
-                p2.settings["coupling_tol"] = tol
-                h = _history_at(line, plan, inputs, (c, sp, b), plan.phases_deg[p], plan_override=p2)
-                val = float(max(h.peak_abs[s] for s in springs))
-                checks["coupling"].append(
-                    {
-                        **label,
-                        "scheme": scheme,
-                        "tolerance": tol,
-                        "peak_other": val,
-                        "relative_change": abs(val - base) / max(base, 1.0),
-                    }
-                )
+        for scheme, tol in variants:
+            h = history(("coupling", (scheme, tol), c, sp, b, p))
+            val = float(max(h.peak_abs[s] for s in springs))
+            checks["coupling"].append(
+                {
+                    **label,
+                    "scheme": scheme,
+                    "tolerance": tol,
+                    "peak_other": val,
+                    "relative_change": abs(val - base) / max(base, 1.0),
+                }
+            )
     ok = scan.ok
     return {
         "histories": histories,

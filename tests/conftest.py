@@ -4,12 +4,20 @@ from __future__ import annotations
 
 import importlib.abc
 import importlib.util
+import signal
 import sys
 from pathlib import Path
 
 import pytest
 
 from shaftcheck.resources import examples_dir
+
+# A shell without job control starts background commands with SIGINT ignored, and an ignored signal
+# stays ignored through exec: Python then installs no KeyboardInterrupt handler, and the Ctrl-C tests
+# (tests/test_reliability_faults.py) would test nothing. Restore Python's default for the test process;
+# its subprocesses then start with SIGINT at its default disposition.
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 # what WeasyPrint does on a machine without Pango (weasyprint/text/ffi.py, cffi's dlopen): a banner on
 # stdout, then the OSError of the first library it cannot load
