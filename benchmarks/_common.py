@@ -45,3 +45,24 @@ def peak_rss_mib() -> float:
     own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     kids = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
     return max(own, kids) / 1024.0
+
+
+def _spin(n: int) -> float:
+    import time
+
+    t0 = time.perf_counter()
+    sum(range(n))
+    return time.perf_counter() - t0
+
+
+def parallel_capacity(n: int = 30_000_000) -> float:
+    """How many times one process's throughput two processes reach on this machine (2.0 on two real
+    cores; ~1.2 where the two vCPUs are hyperthreads of one core): a fixed pure-Python loop alone, then
+    twice at once in a process pool."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(2) as pool:
+        list(pool.map(_spin, [1000, 1000]))  # start the workers
+        alone = pool.submit(_spin, n).result()
+        both = list(pool.map(_spin, [n, n]))
+    return 2 * alone / max(both)

@@ -13,7 +13,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from _common import print_facts
+from _common import parallel_capacity, print_facts
 
 
 def main() -> None:
@@ -38,6 +38,8 @@ def main() -> None:
     results = {}
     wall = {}
     print_facts()
+    capacity = parallel_capacity()
+    print(f"machine: two processes reach {capacity:.2f}x the throughput of one (pure-Python loop)")
     run_scan(line, p, executor="serial")  # compile (or load) the kernels before timing anything
     for ex in ("serial", "processes", "dask"):
         t0 = time.perf_counter()

@@ -6,19 +6,21 @@ Prints the machine facts, the load average before the run (another job on the ma
 figure), the page count of the PDF, and the wall time of
 
 * context build: the template context from the document, figures described but not drawn;
-* figures: all figures drawn in this process (serial, cold), in a pool of ``--workers`` processes
-  (parallel, cold), in the pool into an empty figure cache, and from that cache (cached);
+* figures: all figures drawn, as SVG (for the HTML) and PNG (for the PDF), in this process (serial,
+  cold), in a pool of ``--workers`` processes (parallel, cold), in the pool into an empty figure cache,
+  and from that cache (cached);
 * HTML write: Jinja2 and the atomic write of report.html;
-* PDF write: WeasyPrint (layout and drawing) and the atomic write of report.pdf;
+* PDF write: WeasyPrint (layout and drawing, figures as the PNGs) and the atomic write of report.pdf;
 * ``shaftcheck report`` as a subprocess (imports included): without cache, and with the filled cache.
 
-The SVG of every figure must be the same from all four figure runs (checked). Nothing is written next
-to RESULTS: the outputs and the figure cache live in a temporary directory.
+Every figure must be the same, byte for byte, from all four figure runs (checked). Nothing is written
+next to RESULTS: the outputs and the figure cache live in a temporary directory.
 
 The script also times a shaftcheck without the figure cache and pool (an older checkout first on
 PYTHONPATH, e.g. ``git worktree add /tmp/before <commit>``; ``PYTHONPATH=/tmp/before python
 benchmarks/bench_report.py ...``): then the figure runs are one "context build incl. figures" and the
-subprocess runs plain ``shaftcheck report``.
+subprocess runs plain ``shaftcheck report``; a shaftcheck whose drawer has no ``draw_formats`` draws
+SVG only and prints the PDF from it.
 """
 
 from __future__ import annotations
@@ -60,6 +62,7 @@ def main() -> None:
     ap.add_argument("results", type=Path, help="results.json written by 'shaftcheck run'")
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes drawing figures")
     args = ap.parse_args()
+    results = args.results.resolve()
 
     print_facts()
     print(f"{'load':>11}: {' '.join(f'{x:.2f}' for x in os.getloadavg())} (1, 5, 15 min, before the run)")
@@ -76,13 +79,21 @@ def main() -> None:
     rows: list[tuple[str, float]] = []
     with tempfile.TemporaryDirectory(prefix="bench-report-") as tmp:
         work = Path(tmp)
-        doc = timed("load results.json", lambda: json.loads(args.results.read_text(encoding="utf-8")), rows)
+        doc = timed("load results.json", lambda: json.loads(results.read_text(encoding="utf-8")), rows)
         if FigureDrawer is not None:
             builder = context.DossierBuilder(doc, env)
             ctx = timed("context build (figures not drawn)", lambda: builder.build(draw=False), rows)
             jobs = [f.job for f in builder.n.figures]
             print(f"{'':>38}  {len(jobs)} figures")
             cache = work / "cache"
+            formats = ("svg", "png") if hasattr(FigureDrawer, "draw_formats") else ("svg",)
+            print(f"{'':>38}  formats: {', '.join(formats)}")
+
+            def draw_all(drawer):
+                if formats == ("svg",):
+                    return drawer.draw(jobs)
+                return drawer.draw_formats(jobs, formats)
+
             runs = {}
             for label, drawer in (
                 ("figures, serial, cold", FigureDrawer(None, 1)),
@@ -90,11 +101,14 @@ def main() -> None:
                 (f"figures, {args.workers} workers, into cache", FigureDrawer(cache, args.workers)),
                 ("figures, from cache", FigureDrawer(cache, args.workers)),
             ):
-                runs[label] = timed(label, lambda d=drawer: d.draw(jobs), rows)
+                runs[label] = timed(label, lambda d=drawer: draw_all(d), rows)
                 print(f"{'':>38}  {drawer.stats}")
             first = next(iter(runs.values()))
             assert all(svgs == first for svgs in runs.values()), "figures differ between the drawing runs"
-            builder.n.draw(FigureDrawer(cache, 1))
+            if formats == ("svg",):
+                builder.n.draw(FigureDrawer(cache, 1))
+            else:
+                builder.n.draw(FigureDrawer(cache, 1), formats)
         else:
             ctx = timed("context build incl. figures", lambda: context.build_context(doc, env), rows)
 
@@ -103,8 +117,10 @@ def main() -> None:
             write_text(work / "report.html", text)
             return text
 
+        images = {f.key: f.png for f in ctx["figures"] if getattr(f, "png", b"")}
+
         def write_pdf() -> bytes:
-            data = html_to_pdf(html)
+            data = html_to_pdf(html, images) if images else html_to_pdf(html)
             write_bytes(work / "report.pdf", data)
             return data
 
@@ -112,7 +128,7 @@ def main() -> None:
         pdf = timed("PDF write (WeasyPrint)", write_pdf, rows)
         pages = page_count(pdf)
         print(f"{'':>38}  {pages} pages, PDF {len(pdf) / 1e6:.2f} MB, HTML {len(html) / 1e6:.2f} MB")
-        command = [sys.executable, "-m", "shaftcheck", "report", str(args.results), "--format", "pdf,html"]
+        command = [sys.executable, "-m", "shaftcheck", "report", str(results), "--format", "pdf,html"]
         variants = [("shaftcheck report", [])]
         if FigureDrawer is not None:
             variants = [
