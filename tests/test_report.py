@@ -5,9 +5,10 @@ all four rule cases, inclinations 3 and 8 deg, ice start phases every 90 deg, 4 
 the operating range, MCR bollard 696 rpm and MCR 750 rpm; the other speeds of the plan are dropped to keep
 the run short), 3 settling revolutions, serial executor; then the post-analyses and build_results. It is
 rendered once to HTML and PDF (module fixtures) and the tests read those files; a second HTML render goes
-through `shaftcheck report`. The first render fills a figure cache (module fixture): the tests that render
-the whole document again take its figures from there, and the figure tests compare drawings made in this
-process, in a pool of worker processes and taken from the cache.
+through `shaftcheck report`. The first render fills a figure cache (module fixture) with every figure as
+SVG (the HTML's) and as PNG (the PDF's): the tests that render the whole document again take its figures
+from there, and the figure tests compare drawings made in this process, in a pool of worker processes and
+taken from the cache.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from typer.testing import CliRunner
 from shaftcheck.cli import app
 from shaftcheck.report import MissingLibraryError, ReportError, draw, render, render_html
 from shaftcheck.report.context import SECTIONS, DossierBuilder, build_context, resolve_date, torque_allowables
-from shaftcheck.report.draw import FigureDrawer, FigureJob, job_key
+from shaftcheck.report.draw import PRINT_DPI, PRINT_WIDTH_MM, FigureDrawer, FigureJob, job_key
 from shaftcheck.report.fmt import knm, num, pct
 from shaftcheck.report.svg import draw_svg, figure_svg, prefix_ids
 
@@ -144,6 +145,29 @@ def test_pdf_running_header_and_page_numbers(pdf_text):
         page = pdf_text[k]
         assert "Polar Tug — revision A" in page
         assert f"page {k + 1} of {n}" in page
+
+
+def test_pdf_has_every_figure_as_one_image_at_print_resolution(rendered):
+    # the PDF prints each figure as the PNG drawn for it (render.pdf_source), at PRINT_DPI across the text
+    # column: one image per figure, none missing, none twice
+    from pypdf import PdfReader
+
+    reader = PdfReader(str(rendered["pdf"]))
+    images: dict[int, tuple[int, int]] = {}
+    drawn: list[int] = []
+    for page in reader.pages:
+        xobjects = page["/Resources"].get("/XObject", {})  # WeasyPrint shares one dictionary
+        names = {}
+        for name in xobjects:
+            obj = xobjects[name].get_object()
+            if obj["/Subtype"] == "/Image":
+                names[name] = obj.indirect_reference.idnum
+                images[names[name]] = (int(obj["/Width"]), int(obj["/Height"]))
+        content = page.get_contents().get_data().decode("latin-1")
+        drawn += [names[n] for n in re.findall(r"(/\w+)\s+Do\b", content) if n in names]
+    assert len(images) == 21 and sorted(drawn) == sorted(images)  # each drawn once
+    width = round(PRINT_DPI * PRINT_WIDTH_MM / 25.4)
+    assert all(abs(w - width) <= 1 and 0.1 * w < h < 1.5 * w for w, h in images.values()), images
 
 
 def test_cover_identity(doc, html):
@@ -509,10 +533,10 @@ def _inline_svgs(html: str) -> dict[str, str]:
     )
 
 
-def test_figures_drawn_in_this_process_are_those_the_pool_drew(doc, html, first_drawer):
-    # the dossier's figures were drawn by two worker processes (first render, into the figure cache); one
-    # figure of every figure function (the dossier has 10) drawn again here, serially, gives the same SVG
-    # byte for byte
+def test_figures_drawn_in_this_process_are_those_the_pool_drew(doc, html, first_drawer, figure_cache):
+    # the dossier's figures were drawn by two worker processes (first render, into the figure cache), as
+    # SVG and PNG; one figure of every figure function (the dossier has 10) drawn again here, serially,
+    # gives the same SVG and the same PNG byte for byte
     assert first_drawer.stats["workers"] == 2 and first_drawer.stats["drawn"] == 21
     first = {}
     for f in _jobs(doc):
@@ -520,34 +544,86 @@ def test_figures_drawn_in_this_process_are_those_the_pool_drew(doc, html, first_
     figs = list(first.values())
     assert len(figs) == 10
     serial = FigureDrawer(None, workers=1)
-    svgs = serial.draw([f.job for f in figs])
+    drawn = serial.draw_formats([f.job for f in figs], ("svg", "png"))
     assert serial.stats["drawn"] == 10 and serial.stats["workers"] == 0
     inline = _inline_svgs(html)
-    assert [prefix_ids(svg, f.key) for svg, f in zip(svgs, figs, strict=True)] == [
+    assert [prefix_ids(d["svg"], f.key) for d, f in zip(drawn, figs, strict=True)] == [
         inline[f.key] for f in figs
     ]
+    pool_pngs = cached(figure_cache).draw_formats([f.job for f in figs], ("png",))
+    assert [d["png"] for d in drawn] == [d["png"] for d in pool_pngs]
+    # a PNG drawn alone is the one drawn with its SVG (the SVG is always drawn first)
+    (alone,) = FigureDrawer(None, workers=1).draw_formats([figs[0].job], ("png",))
+    assert alone["png"] == drawn[0]["png"]
 
 
-def test_pdf_prints_each_figure_as_an_image_of_the_same_svg(html):
-    # render.pdf_source: WeasyPrint reads a figure as an SVG image (XML parser) rather than as inline HTML
+def _png_size(data: bytes) -> tuple[int, int]:
+    assert data.startswith(b"\x89PNG\r\n\x1a\n") and data[12:16] == b"IHDR"
+    return int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
+
+
+def test_pdf_prints_each_figure_as_a_png_at_print_resolution(doc, html, figure_cache):
+    # render.pdf_source: WeasyPrint gets each figure as an <img> of its PNG, drawn at PRINT_DPI across the
+    # text column with the figure's own aspect ratio, instead of the SVG paths it would parse in Python
     import base64
 
     from shaftcheck.report.render import pdf_source
 
-    src = pdf_source(html)
-    images = re.findall(r'<img class="fig" alt="" src="data:image/svg\+xml;base64,([^"]+)">', src)
-    assert "<svg" not in src and len(images) == 21
-    assert [base64.b64decode(i).decode("utf-8") for i in images] == list(_inline_svgs(html).values())
+    figs = _jobs(doc)
+    pngs = [d["png"] for d in cached(figure_cache).draw_formats([f.job for f in figs], ("png",))]
+    src = pdf_source(html, {f.key: png for f, png in zip(figs, pngs, strict=True)})
+    images = re.findall(
+        r'<figure class="figure" id="(fig\d+)">\s*<div class="svgwrap">'
+        r'<img class="fig" alt="" src="data:image/png;base64,([^"]+)"></div>',
+        src,
+    )
+    assert "<svg" not in src and [k for k, _ in images] == [f.key for f in figs]
+    assert [base64.b64decode(data) for _, data in images] == pngs
+    inline = _inline_svgs(html)
+    for key, data in images:
+        width, height = _png_size(base64.b64decode(data))
+        box = re.search(r'viewBox="0 0 ([0-9.]+) ([0-9.]+)"', inline[key])
+        assert box is not None
+        assert abs(width - PRINT_DPI * PRINT_WIDTH_MM / 25.4) <= 1, (key, width)
+        assert height == pytest.approx(width * float(box.group(2)) / float(box.group(1)), abs=1.5), key
     assert _text(src) == _text(html)  # the rest of the document as it was
+    # what html_to_pdf hands WeasyPrint: the same page with URLs its URL fetcher answers from the PNGs
+    by_url = pdf_source(html, {f.key: png for f, png in zip(figs, pngs, strict=True)}, by_url=True)
+    assert re.findall(r'<img class="fig" alt="" src="shaftcheck-figure:(fig\d+)\.png">', by_url) == [
+        f.key for f in figs
+    ]
+    assert _text(by_url) == _text(html)
+    # a figure without a PNG is printed from its inline SVG, as an SVG image (same drawing, slower)
+    svg_src = pdf_source(html)
+    svg_images = re.findall(r'<img class="fig" alt="" src="data:image/svg\+xml;base64,([^"]+)">', svg_src)
+    assert "<svg" not in svg_src and [base64.b64decode(i).decode("utf-8") for i in svg_images] == list(
+        inline.values()
+    )
+
+
+def test_pdf_only_render_draws_no_svg_into_the_document(doc):
+    # render(..., ("pdf",)): the dossier HTML that WeasyPrint prints carries PNGs only (its SVGs are drawn,
+    # and cached, but not put into the page)
+    from shaftcheck.report.render import _dossier, pdf_source
+
+    html, images = _dossier(light(doc), EPOCH, FigureDrawer(None, 1), ["png"])
+    assert "<svg" not in html and list(images) == ["fig1"]
+    src = pdf_source(html, images)
+    assert src.count('src="data:image/png;base64,') == 1 and _text(src) == _text(html)
 
 
 def test_cached_render_redraws_nothing_and_gives_the_same_html(doc, html, figure_cache, monkeypatch):
-    def no_drawing(job):
+    def no_drawing(job, formats=("svg",)):
         raise AssertionError(f"{job.function} drawn although it is in the cache")
 
     monkeypatch.setattr(draw, "draw_job", no_drawing)
     drawer = FigureDrawer(figure_cache, workers=2)
     assert render_html(doc, EPOCH, drawer) == html
+    assert drawer.stats == {"figures": 21, "hits": 21, "drawn": 0, "workers": 0, "cache_errors": 0}
+    # the PDF's PNGs are in the cache too
+    drawer = FigureDrawer(figure_cache, workers=2)
+    drawn = drawer.draw_formats([f.job for f in _jobs(doc)], ("svg", "png"))
+    assert all(d["png"].startswith(b"\x89PNG") for d in drawn)
     assert drawer.stats == {"figures": 21, "hits": 21, "drawn": 0, "workers": 0, "cache_errors": 0}
 
 
@@ -563,7 +639,7 @@ def test_report_cli_takes_figures_from_the_cache_next_to_the_results(
     res.write_text(json.dumps(doc), encoding="utf-8")
     drawn = []
     real = draw.draw_job
-    monkeypatch.setattr(draw, "draw_job", lambda job: drawn.append(job.function) or real(job))
+    monkeypatch.setattr(draw, "draw_job", lambda job, *a: drawn.append(job.function) or real(job, *a))
     r = CliRunner().invoke(app, ["report", str(res), "--format", "html"], env=EPOCH)
     assert r.exit_code == 0, r.output
     assert drawn == [] and (tmp_path / "report.html").read_text(encoding="utf-8") == html
@@ -621,6 +697,13 @@ def test_changed_input_or_figure_code_misses_the_cache(doc, tmp_path, monkeypatc
         monkeypatch.undo()
         draw.code_version.cache_clear()
     assert job_key(job) == key
+    # the PNG has its own key, which says its resolution
+    png = job_key(job, "png")
+    assert png not in (None, key)
+    monkeypatch.setattr(draw, "PRINT_DPI", 2 * PRINT_DPI)
+    assert job_key(job, "png") != png and job_key(job) == key
+    with pytest.raises(ValueError, match="unknown figure format"):
+        job_key(job, "jpeg")
 
 
 def test_damaged_cache_entry_is_drawn_again(doc, tmp_path):
@@ -636,6 +719,17 @@ def test_damaged_cache_entry_is_drawn_again(doc, tmp_path):
     assert again.stats["cache_errors"] == 1 and again.stats["drawn"] == 1
     third = FigureDrawer(tmp_path, workers=1)
     assert third.draw([job]) == [svg] and third.stats["hits"] == 1  # rewritten whole
+    # a damaged PNG entry: the figure is drawn again (both formats) and the PNG rewritten
+    (png,) = FigureDrawer(tmp_path, workers=1).draw_formats([job], ("png",))
+    (png_entry,) = (tmp_path / draw.CACHE_SUBDIR).rglob("*.png")
+    assert png_entry.name == f"{job_key(job, 'png')}.png"
+    blob = bytearray(png_entry.read_bytes())
+    blob[-20] ^= 0x01
+    png_entry.write_bytes(bytes(blob))
+    again = FigureDrawer(tmp_path, workers=1)
+    assert again.draw_formats([job], ("png",)) == [png]
+    assert again.stats["cache_errors"] == 1 and again.stats["drawn"] == 1
+    assert FigureDrawer(tmp_path, workers=1).draw_formats([job], ("svg", "png")) == [{"svg": svg, **png}]
 
 
 def test_unusable_cache_directory_is_drawn_around(doc, tmp_path):

@@ -45,8 +45,9 @@ RULE_SOURCE = {
 class Fig:
     """A numbered figure: inline SVG, a short title (list of figures) and the caption that follows it.
 
-    ``job`` says what to draw (:mod:`shaftcheck.report.draw`); ``svg`` is filled in when the figures of
-    the whole dossier have been drawn (:meth:`Numbering.draw`)."""
+    ``job`` says what to draw (:mod:`shaftcheck.report.draw`); ``svg`` (for the HTML) and ``png`` (for
+    the PDF) are filled in, as far as they are wanted, when the figures of the whole dossier have been
+    drawn (:meth:`Numbering.draw`)."""
 
     number: int
     key: str
@@ -54,6 +55,7 @@ class Fig:
     caption: str
     job: FigureJob
     svg: Markup = field(default_factory=Markup)
+    png: bytes = b""
 
 
 @dataclass
@@ -93,11 +95,16 @@ class Numbering:
         self.figures.append(item)
         return item
 
-    def draw(self, drawer: FigureDrawer) -> None:
-        """Draw every figure (through ``drawer``) and give each its SVG, ids prefixed by its key."""
-        for item, svg in zip(self.figures, drawer.draw([f.job for f in self.figures]), strict=True):
-            # generated SVG: user text is drawn as glyph outlines, matplotlib writes no comment
-            item.svg = Markup(prefix_ids(svg, item.key))
+    def draw(self, drawer: FigureDrawer, formats: Sequence[str] = ("svg",)) -> None:
+        """Draw every figure (through ``drawer``) in ``formats`` and give each its SVG, ids prefixed by
+        its key, and its PNG (:mod:`shaftcheck.report.draw`)."""
+        drawn = drawer.draw_formats([f.job for f in self.figures], formats)
+        for item, figure in zip(self.figures, drawn, strict=True):
+            if "svg" in figure:
+                # generated SVG: user text is drawn as glyph outlines, matplotlib writes no comment
+                item.svg = Markup(prefix_ids(figure["svg"], item.key))
+            if "png" in figure:
+                item.png = figure["png"]
 
     def table(
         self,
@@ -360,15 +367,17 @@ class DossierBuilder:
         self.sections.append(s)
         return s
 
-    def build(self, drawer: FigureDrawer | None = None, draw: bool = True) -> dict[str, Any]:
-        """The template context. ``drawer`` draws the figures (default :class:`FigureDrawer`: a pool of
-        ``os.cpu_count()`` processes, no cache); ``draw=False`` leaves them undrawn (``Fig.svg`` empty,
-        ``self.n.draw(drawer)`` draws them)."""
+    def build(
+        self, drawer: FigureDrawer | None = None, draw: bool = True, formats: Sequence[str] = ("svg",)
+    ) -> dict[str, Any]:
+        """The template context. ``drawer`` draws the figures in ``formats`` ("svg" for the HTML, "png"
+        for the PDF; default :class:`FigureDrawer`: a pool of ``os.cpu_count()`` processes, no cache);
+        ``draw=False`` leaves them undrawn (``Fig.svg`` empty, ``self.n.draw(drawer)`` draws them)."""
         cover = self.cover()
         for sid, _ in SECTIONS:
             getattr(self, f"{sid}_section")()
         if draw:
-            self.n.draw(drawer if drawer is not None else FigureDrawer())
+            self.n.draw(drawer if drawer is not None else FigureDrawer(), formats)
         return {
             "cover": cover,
             "sections": self.sections,
@@ -1533,8 +1542,11 @@ class DossierBuilder:
 
 
 def build_context(
-    doc: Mapping[str, Any], environ: Mapping[str, str] | None = None, drawer: FigureDrawer | None = None
+    doc: Mapping[str, Any],
+    environ: Mapping[str, str] | None = None,
+    drawer: FigureDrawer | None = None,
+    formats: Sequence[str] = ("svg",),
 ) -> dict[str, Any]:
     """The template context of a results document (see :class:`DossierBuilder`); ``drawer`` draws the
-    figures (default: a process pool of ``os.cpu_count()`` workers, no figure cache)."""
-    return DossierBuilder(doc, environ).build(drawer)
+    figures in ``formats`` (default: a process pool of ``os.cpu_count()`` workers, no figure cache)."""
+    return DossierBuilder(doc, environ).build(drawer, formats=formats)

@@ -10,11 +10,12 @@ mapping is rendered in document order, and no time stamp is written except the d
 however the figures are drawn: in this process, in a pool of worker processes, or taken from the figure
 cache (:mod:`shaftcheck.report.draw`).
 
-Speed: the figures are drawn once, for both formats, in parallel, and with a cache directory only the
-figures whose input or code changed are drawn at all. The PDF is printed from the HTML with each inline
-SVG figure handed to WeasyPrint as an SVG image (a ``data:`` URI of the same SVG text): WeasyPrint then
-reads the figure with its XML parser instead of tokenising it as HTML and styling every element of it
-as part of the page, which is most of its layout time; the drawing is the same.
+Speed: the figures are drawn once, in parallel, in the formats the files need (SVG for the HTML, PNG
+for the PDF), and with a cache directory only the figures whose input or code changed are drawn at all.
+The PDF is printed from the HTML with each inline SVG figure replaced by an ``<img>`` of the figure's
+PNG at print resolution (:data:`shaftcheck.report.draw.PRINT_DPI` at the printed width, a ``data:``
+URI): WeasyPrint embeds an image almost for free, where it would parse every number of the SVG's paths
+(the glyph outlines of the figure text most of all) in Python.
 
 Writes are atomic (:mod:`shaftcheck.atomic`): an interrupted render leaves no complete-looking file.
 """
@@ -46,8 +47,15 @@ FORMATS = ("pdf", "html")
 OTHER_FORMATS = ("json", "junit")
 FILE_NAMES = {"html": "report.html", "pdf": "report.pdf"}
 TEMPLATE = "dossier.html.j2"
-# a figure of the dossier HTML (templates/partials/macros.html.j2): its inline SVG
-_INLINE_FIGURE = re.compile(r'<div class="svgwrap">(<svg\b.*?</svg>)</div>', re.DOTALL)
+# the URL of a figure's PNG in the page WeasyPrint prints (pdf_source, _figure_fetcher)
+FIGURE_URL = "shaftcheck-figure:"
+# a figure of the dossier HTML (templates/partials/macros.html.j2): its key and inline SVG (none when
+# the figures were drawn for the PDF only)
+_INLINE_FIGURE = re.compile(
+    r'(<figure class="figure" id="([A-Za-z][A-Za-z0-9-]*)">\s*<div class="svgwrap">)'
+    r"(<svg\b.*?</svg>)?(</div>)",
+    re.DOTALL,
+)
 
 
 class ReportError(ValueError):
@@ -163,32 +171,78 @@ def render_html(
     drawer : draws the figures (default: a pool of ``os.cpu_count()`` processes, no figure cache)
     """
     check_document(doc)
-    context = build_context(doc, environ, drawer)
-    return environment().get_template(TEMPLATE).render(**context)
+    return _dossier(doc, environ, drawer, ("svg",))[0]
 
 
-def _svg_image(match: re.Match[str]) -> str:
-    data = base64.b64encode(match.group(1).encode("utf-8")).decode("ascii")
-    return f'<div class="svgwrap"><img class="fig" alt="" src="data:image/svg+xml;base64,{data}"></div>'
+def _dossier(
+    doc: Mapping[str, Any], environ: Mapping[str, str] | None, drawer: FigureDrawer | None, formats: list[str]
+) -> tuple[str, dict[str, bytes]]:
+    """The dossier HTML, with the figures drawn in ``formats``, and the figures' PNGs by key (if drawn)."""
+    context = build_context(doc, environ, drawer, formats)
+    html = environment().get_template(TEMPLATE).render(**context)
+    return html, {f.key: f.png for f in context["figures"] if f.png}
 
 
-def pdf_source(html: str) -> str:
-    """The dossier HTML as WeasyPrint prints it: every inline SVG figure an ``<img>`` of the same SVG
-    (module docstring; templates/style.css sizes both alike)."""
-    return _INLINE_FIGURE.sub(_svg_image, html)
+def pdf_source(html: str, images: Mapping[str, bytes] | None = None, *, by_url: bool = False) -> str:
+    """The dossier HTML as WeasyPrint prints it: every figure an ``<img>`` (module docstring;
+    templates/style.css sizes it as the inline SVG).
+
+    ``images`` maps a figure's key (``fig3``) to its PNG (:attr:`shaftcheck.report.context.Fig.png`),
+    written into the page as a ``data:`` URI, or with ``by_url`` as the URL ``shaftcheck-figure:fig3.png``
+    that :func:`html_to_pdf`'s URL fetcher answers (WeasyPrint's HTML parser then does not read through
+    the megabytes of base64). A figure without a PNG is printed from its inline SVG, as an SVG image
+    (WeasyPrint then reads it with its XML parser rather than as part of the page; slower than the PNG,
+    the same drawing)."""
+    images = images or {}
+
+    def image(match: re.Match[str]) -> str:
+        head, key, svg, tail = match.groups()
+        if images.get(key) and by_url:
+            uri = f"{FIGURE_URL}{key}.png"
+        elif images.get(key):
+            uri = f"data:image/png;base64,{base64.b64encode(images[key]).decode('ascii')}"
+        elif svg:
+            uri = f"data:image/svg+xml;base64,{base64.b64encode(svg.encode('utf-8')).decode('ascii')}"
+        else:
+            return match.group(0)
+        return f'{head}<img class="fig" alt="" src="{uri}">{tail}'
+
+    return _INLINE_FIGURE.sub(image, html)
 
 
-def html_to_pdf(html: str) -> bytes:
-    """Print the dossier HTML to PDF bytes with WeasyPrint (the print stylesheet sets A4, header, pages).
+def _figure_fetcher(weasyprint: Any, images: Mapping[str, bytes]) -> Any:
+    """A WeasyPrint URL fetcher that serves ``shaftcheck-figure:<key>.png`` from ``images`` and leaves
+    every other URL to WeasyPrint's own; None for a WeasyPrint older than its ``URLFetcher`` class (68),
+    which then gets the figures as ``data:`` URIs."""
+    urls = getattr(weasyprint, "urls", None)
+    base = getattr(urls, "URLFetcher", None)
+    response = getattr(urls, "URLFetcherResponse", None)
+    if base is None or response is None:
+        return None
+
+    class FigureFetcher(base):  # type: ignore[misc, valid-type]
+        def fetch(self, url: str, headers: Any = None) -> Any:
+            if url.startswith(FIGURE_URL):
+                key = url[len(FIGURE_URL) :].removesuffix(".png")
+                return response(url, images[key], {"Content-Type": "image/png"})
+            return super().fetch(url, headers)
+
+    return FigureFetcher()
+
+
+def html_to_pdf(html: str, images: Mapping[str, bytes] | None = None) -> bytes:
+    """Print the dossier HTML to PDF bytes with WeasyPrint (the print stylesheet sets A4, header, pages);
+    ``images``: the figures' PNGs by figure key (:func:`pdf_source`).
 
     Raises MissingLibraryError when WeasyPrint cannot load Pango or the other system libraries."""
-    html = pdf_source(html)
     weasyprint = _import_weasyprint()
+    fetcher = _figure_fetcher(weasyprint, images) if images else None
+    source = pdf_source(html, images, by_url=fetcher is not None)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", DeprecationWarning)
         logging.getLogger("weasyprint").setLevel(logging.ERROR)
         logging.getLogger("fontTools").setLevel(logging.ERROR)
-        return weasyprint.HTML(string=html, base_url=None).write_pdf()
+        return weasyprint.HTML(string=source, base_url=None, url_fetcher=fetcher).write_pdf()
 
 
 def _formats(formats: Iterable[str] | str) -> list[str]:
@@ -231,8 +285,9 @@ def render(
     drawer : a :class:`~shaftcheck.report.draw.FigureDrawer` to use instead of ``cache_dir`` and
         ``workers`` (its ``stats`` then say how many figures were drawn and how many came from the cache)
 
-    The figures are drawn once for both formats. The HTML is the same byte for byte with or without
-    the cache and whatever the number of workers.
+    The figures are drawn once, as SVG for the HTML and as PNG for the PDF. The HTML (and the PDF's
+    source, :func:`pdf_source`) is the same byte for byte with or without the cache and whatever the
+    number of workers.
 
     Returns
     -------
@@ -252,7 +307,8 @@ def render(
         return written
     if drawer is None:
         drawer = FigureDrawer(cache_dir, workers)
-    html = render_html(doc, environ, drawer)
+    figure_formats = (["svg"] if "html" in wanted else []) + (["png"] if "pdf" in wanted else [])
+    html, images = _dossier(doc, environ, drawer, figure_formats)
     if "html" in wanted:
         path = out / FILE_NAMES["html"]
         write_text(path, html)
@@ -260,7 +316,7 @@ def render(
     if "pdf" in wanted:
         path = out / FILE_NAMES["pdf"]
         try:
-            pdf = html_to_pdf(html)
+            pdf = html_to_pdf(html, images)
         except MissingLibraryError as exc:
             exc.written.update(written)  # the HTML is written all the same
             raise

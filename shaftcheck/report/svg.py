@@ -291,6 +291,35 @@ def draw_svg(fig: Any) -> str:
     return _SPACE.sub("><", text.strip())
 
 
+def draw_png(fig: Any, dpi: float) -> bytes:
+    """The figure as an opaque RGB PNG at ``dpi`` pixels per inch of its size (what the PDF prints).
+
+    Call it after :func:`draw_svg` of the same figure (the drawer always does, so that a figure's PNG
+    does not depend on whether its SVG was asked for): the PNG is then drawn with the layout the SVG
+    was drawn with. matplotlib's savefig lays a figure with a layout engine (constrained layout) out
+    twice, in a dry run and in the drawing, and that is most of the time a figure takes; the layout is
+    in figure coordinates, the same at any resolution, so it is not computed a third time here (the
+    layout engine is switched off first), and the PNG shows what the SVG shows.
+
+    Drawn by matplotlib's Agg renderer on the figure's own (white) face, so no alpha channel is kept:
+    WeasyPrint would split one off into a second image. No metadata but the resolution (pHYs), so the
+    bytes depend on the drawing alone. The figure is left drawn at ``dpi`` without its layout engine.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    if fig.get_layout_engine() is not None:
+        fig.set_layout_engine("none")  # keeps the axes where the last layout put them
+    canvas = FigureCanvasAgg(fig)  # sets itself as the figure's canvas
+    fig.set_dpi(dpi)
+    canvas.draw()
+    width, height = canvas.get_width_height(physical=True)
+    image = Image.frombuffer("RGBA", (width, height), canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
+    buf = io.BytesIO()
+    image.convert("RGB").save(buf, format="PNG", dpi=(dpi, dpi))
+    return buf.getvalue()
+
+
 def prefix_ids(text: str, key: str) -> str:
     """``text`` (from :func:`draw_svg`) with every id, and every reference to one, prefixed ``key-``."""
     if not _KEY.fullmatch(key):
