@@ -1330,7 +1330,9 @@ class DossierBuilder:
         rows = [
             [
                 "integrator",
-                "Newmark average acceleration (γ = 1/2, β_N = 1/4), full Newton iteration per step",
+                "Newmark average acceleration (γ = 1/2, β_N = 1/4); Newton iteration with the iteration "
+                "matrix held over steps (formed again every 8 steps, on a change of step or a slow "
+                "contraction), all start phases of a grid point advanced together",
             ],
             ["time step Δt", dt_text],
             [
@@ -1340,9 +1342,10 @@ class DossierBuilder:
             ],
             [
                 "Newton tolerances",
-                f"increment {sci(settings.get('tol_q'))} rad, residual {sci(settings.get('tol_r'))} × "
-                f"{knm(settings.get('torque_scale'))} kN·m, at most {settings.get('max_newton', '–')} "
-                "iterations",
+                f"a step is accepted when the estimated error of its state is at most "
+                f"{sci(settings.get('tol_q'))} rad (at most {settings.get('max_newton', '–')} iterations); "
+                f"static start: residual {sci(settings.get('tol_r'))} × "
+                f"{knm(settings.get('torque_scale'))} kN·m",
             ],
             [
                 "steady state",
