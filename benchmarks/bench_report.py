@@ -57,6 +57,18 @@ def page_count(pdf: bytes) -> int:
         return len(re.findall(rb"/Type\s*/Page\b", pdf))
 
 
+def first_difference(a: str, b: str) -> str:
+    """Where two renders of the dossier HTML part: the figure (or the text) and the two texts there."""
+    i = next((k for k, (x, y) in enumerate(zip(a, b, strict=False)) if x != y), min(len(a), len(b)))
+    figures = list(re.finditer(r'<figure class="figure" id="(fig\d+)">', a[:i]))
+    where = (
+        f"in {figures[-1].group(1)}"
+        if figures and "</figure>" not in a[figures[-1].end() : i]
+        else "in the text"
+    )
+    return f"{where}, character {i}: {a[max(0, i - 80) : i + 80]!r} / {b[max(0, i - 80) : i + 80]!r}"
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("results", type=Path, help="results.json written by 'shaftcheck run'")
@@ -147,8 +159,10 @@ def main() -> None:
             )
             if res.returncode != 0:
                 raise SystemExit(f"{label} failed (exit {res.returncode}):\n{res.stdout}\n{res.stderr}")
-            if (out / "report.html").read_text(encoding="utf-8") != html:
-                raise SystemExit(f"{label}: report.html differs from the in-process render")
+            other = (out / "report.html").read_text(encoding="utf-8")
+            if other != html:  # the same document gives the same HTML byte for byte
+                where = first_difference(html, other)
+                raise SystemExit(f"{label}: report.html differs from the in-process render, {where}")
     print(f"{'pages':>11}: {pages}")
 
 

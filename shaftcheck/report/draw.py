@@ -127,21 +127,29 @@ def _variant(fmt: str) -> str:
 def job_key(job: FigureJob, fmt: str = "svg") -> str | None:
     """The cache key of ``job`` in format ``fmt`` (module docstring); None when its input has no JSON
     form (not cached)."""
-    variant = _variant(fmt)
+    return job_keys(job, (fmt,))[fmt]
+
+
+def job_keys(job: FigureJob, formats: Sequence[str] = FORMATS) -> dict[str, str | None]:
+    """The cache keys of ``job`` in every format of ``formats`` (its input written as JSON once)."""
+    variants = {fmt: _variant(fmt) for fmt in formats}
     try:
         data = json.dumps(
             [job.function, list(job.args), dict(job.kwargs)],
             separators=(",", ":"),
             ensure_ascii=False,
             default=_json_default,
-        )
+        ).encode("utf-8")
     except (TypeError, ValueError):
-        return None
-    h = hashlib.sha256()
-    h.update(code_version().encode() + b"\0")
-    h.update(variant.encode() + b"\0")
-    h.update(data.encode("utf-8"))
-    return h.hexdigest()
+        return dict.fromkeys(formats)
+    keys: dict[str, str | None] = {}
+    for fmt, variant in variants.items():
+        h = hashlib.sha256()
+        h.update(code_version().encode() + b"\0")
+        h.update(variant.encode() + b"\0")
+        h.update(data)
+        keys[fmt] = h.hexdigest()
+    return keys
 
 
 def draw_job(job: FigureJob, formats: Sequence[str] = ("svg",)) -> dict[str, Any]:
@@ -246,7 +254,7 @@ class FigureDrawer:
         wanted = [fmt for fmt in FORMATS if fmt in formats]
         for fmt in formats:
             _variant(fmt)
-        keys = [{fmt: job_key(j, fmt) for fmt in FORMATS} for j in jobs]
+        keys = [job_keys(j) for j in jobs]
         out: list[dict[str, Any]] = []
         missing: list[int] = []
         for i, key in enumerate(keys):
