@@ -10,12 +10,14 @@ things make the output byte-for-byte reproducible and safe to inline:
   share an id (:func:`prefix_ids`; :func:`draw_svg` gives the figure without the prefix, which is what
   the figure cache keeps, so that a figure can move to another number and still be reused).
 
-Text is drawn as glyph outlines (``svg.fonttype = 'path'``), so the figures look the same in a
-browser and in the PDF whatever fonts are installed. User text in a figure therefore never
-appears as markup; matplotlib's comments (which repeat it, escaped) are not written.
+Text is drawn as glyph outlines (``svg.fonttype = 'path'``), so the figures look the same in any
+browser whatever fonts are installed. User text in a figure therefore never appears as markup;
+matplotlib's comments (which repeat it, escaped) are not written. The PDF prints a PNG of the same
+drawing instead (:func:`draw_png`, at print resolution, drawn after the SVG with its layout).
 
 The SVG is written by a subclass of matplotlib's SVG renderer that draws the same picture with far
-fewer elements, which is what a PDF printer (WeasyPrint) spends its time on:
+fewer elements, which is what a browser, or a PDF printer reading the SVG (WeasyPrint), spends its time
+on:
 
 * each text is one ``<path>`` holding the outlines of all its glyphs, already placed (matplotlib
   writes one ``<use>`` per glyph, each redrawn from its definition);
