@@ -20,6 +20,8 @@ from shaftcheck.rules.allowables import (
     fatigue_shear_strength_ur_i3,
     nominal_shear_stress,
     required_diameter_bending_ur_i3,
+    required_diameter_torsion_notched_ur_i3,
+    required_diameter_torsion_plain_ur_i3,
     required_diameter_torsion_ur_i3,
     weibull_torque,
 )
@@ -59,12 +61,31 @@ def test_required_diameter_hollow_satisfies_the_implicit_equation() -> None:
 
 
 def test_torsion_check_result() -> None:
-    r = check_shaft_torsion_ur_i3(100e3, 0.16, 0.0, 400 * MPA)
+    (r,) = check_shaft_torsion_ur_i3(100e3, 0.16, 0.0, 400 * MPA)  # plain section: one check
     assert r.passed and r.unit == "m"
     assert r.demand == pytest.approx(0.15144, abs=1e-5)
     assert r.margin == pytest.approx(1 - r.demand / 0.16, rel=1e-12)
     assert r.ruleset == "iacs-ur-i3-rev2" and "306" in r.clause and r.status == "VERIFIED"
-    assert not check_shaft_torsion_ur_i3(100e3, 0.15, 0.0, 400 * MPA).passed
+    assert not check_shaft_torsion_ur_i3(100e3, 0.15, 0.0, 400 * MPA)[0].passed
+
+
+def test_notched_section_is_checked_plain_as_well() -> None:
+    # Regression: a notched section (alpha_t > 1) was checked only as notched (alpha_t*Q, S = 1.0),
+    # which for alpha_t < 1.5 asks less than the plain section (S = 1.5). UR I3 Rev.2 306 asks both.
+    # Q_peak = 100 kN*m, sigma_0.2 = 500 MPa, alpha_t = 1.2 (hand arithmetic):
+    #   notched d = 210*cbrt(1.2*100*1.0/500) = 210*cbrt(0.24) = 130.50 mm
+    #   plain   d = 210*cbrt(100*1.5/500)     = 210*cbrt(0.30) = 140.58 mm
+    q, sy = 100e3, 500 * MPA
+    assert required_diameter_torsion_notched_ur_i3(q, sy, 1.2) * 1e3 == pytest.approx(130.50, abs=0.01)
+    assert required_diameter_torsion_plain_ur_i3(q, sy) * 1e3 == pytest.approx(140.58, abs=0.01)
+    assert required_diameter_torsion_ur_i3(q, sy, alpha_t=1.2) * 1e3 == pytest.approx(140.58, abs=0.01)
+    # a 135 mm shaft meets the notched requirement and fails the plain one: the section fails
+    plain, notched = check_shaft_torsion_ur_i3(q, 0.135, 0.0, sy, alpha_t=1.2)
+    assert not plain.passed and plain.demand * 1e3 == pytest.approx(140.58, abs=0.01)
+    assert notched.passed and notched.demand * 1e3 == pytest.approx(130.50, abs=0.01)
+    assert "S = 1.5" in plain.criterion and "alpha_t = 1.2" in notched.criterion
+    # above alpha_t = 1.5 the notch governs: 210*cbrt(2*100/500) = 210*0.73681 = 154.73 mm
+    assert required_diameter_torsion_ur_i3(q, sy, alpha_t=2.0) * 1e3 == pytest.approx(154.73, abs=0.01)
 
 
 def test_bending_diameter_by_hand_and_derived_lever_arm() -> None:

@@ -263,6 +263,27 @@ def test_polar_shaft_required_diameter_pass_and_fail():
     assert {c["component_kind"] for c in ev.checks} == {"shaft"}
 
 
+def test_polar_notched_section_gets_plain_and_notched_checks():
+    # UR I3 Rev.2 306: a section with a notch (alpha_t > 1) must meet the plain-section requirement
+    # (S = 1.5) and the notched one (alpha_t*Q_peak, S = 1.0); with alpha_t = 1.2 the plain one governs.
+    d = example("pc5_ducted.yaml")
+    item(d, "propeller shaft")["alpha_t"] = 1.2
+    peaks = {"motor shaft": 1.2e6, "thrust shaft": 1.3e6, "intermediate shaft": 1.4e6}
+    peaks["propeller shaft"] = 1.5e6
+    speeds = {"from": "120 rpm", "to": "150 rpm", "step": "30 rpm"}
+    spec, line, plan = model_of(d, {**SMALL_ANALYSIS, "speeds": speeds, "inclinations": None})
+    c = by_id(evaluate(spec, line, plan, synthetic_scan(plan, line, peaks)))
+    plain, notched = c["propeller shaft/ur-i3-torsion"], c["propeller shaft/ur-i3-torsion-notched"]
+    # hand arithmetic: 210*cbrt(1500*1.5/600) = 326.26 mm; 210*cbrt(1.2*1500*1.0/600) = 302.87 mm
+    assert plain["demand"] == pytest.approx(0.21 * (1500 * 1.5 / 600) ** (1 / 3), rel=1e-12)
+    assert notched["demand"] == pytest.approx(0.21 * (1.2 * 1500 / 600) ** (1 / 3), rel=1e-12)
+    assert notched["demand"] == pytest.approx(0.30287, rel=1e-4)
+    assert notched["demand"] < plain["demand"]
+    assert notched["details"]["alpha_t"] == 1.2
+    # the plain sections of the line get the plain check only
+    assert "motor shaft/ur-i3-torsion-notched" not in c and "motor shaft/ur-i3-torsion" in c
+
+
 def test_coupling_small_tkmax_and_fatigue_ratings(tug):
     d = example("polar_tug.yaml")
     cp = item(d, "elastic coupling")

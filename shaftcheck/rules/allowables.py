@@ -142,21 +142,17 @@ def _check_bore(bore: float) -> float:
 # UR I3 Rev.2, shafts
 
 
-def required_diameter_torsion_ur_i3(
+def required_diameter_torsion_plain_ur_i3(
     q_peak: float,
     yield_strength: float,
     bore: float = 0.0,
-    alpha_t: float = 1.0,
     rules: RuleSet | str | None = None,
 ) -> float:
-    """Shaft diameter required for the peak ice torque against yield, UR I3 Rev.2 [m].
+    """Shaft diameter required for the peak ice torque against yield in a plain section, UR I3 Rev.2 [m].
 
     ::
 
-        d = 210 * cbrt( alpha_t * Q_peak * S / (sigma_0.2 * (1 - d_i^4/d^4)) )    [mm; kN*m, MPa]
-
-    S = 1.5 in plain sections (alpha_t = 1); in way of a stress concentration (alpha_t > 1) the peak
-    torque is multiplied by the notch factor alpha_t and S = 1.0.
+        d = 210 * cbrt( Q_peak * S / (sigma_0.2 * (1 - d_i^4/d^4)) )    [mm; kN*m, MPa],  S = 1.5
 
     Parameters
     ----------
@@ -166,21 +162,88 @@ def required_diameter_torsion_ur_i3(
         sigma_0.2 [Pa].
     bore : float
         Bore diameter d_i [m].
-    alpha_t : float
-        Torsional stress concentration factor of the section (>= 1).
 
     References
     ----------
     UR I3 Rev.2, KR Ch 2 306 (propeller shaft, Q_peak; intermediate shafts the same).
     """
     rs = _rules(rules, UR_I3)
-    q = _positive("Q_peak", abs(q_peak), "N*m")
-    sy = _positive("yield strength", yield_strength, "Pa")
+    return _torsion_diameter(q_peak, yield_strength, bore, 1.0, rs.number("shaft_yield_safety_plain"), rs)
+
+
+def required_diameter_torsion_notched_ur_i3(
+    q_peak: float,
+    yield_strength: float,
+    alpha_t: float,
+    bore: float = 0.0,
+    rules: RuleSet | str | None = None,
+) -> float:
+    """Shaft diameter required for the peak ice torque against yield in way of a stress concentration,
+    UR I3 Rev.2 [m].
+
+    ::
+
+        d = 210 * cbrt( alpha_t * Q_peak * S / (sigma_0.2 * (1 - d_i^4/d^4)) )    [mm; kN*m, MPa],  S = 1.0
+
+    This is a second requirement beside the plain-section one
+    (:func:`required_diameter_torsion_plain_ur_i3`), not a replacement of it: for alpha_t < 1.5 the
+    plain section (S = 1.5) asks the larger diameter.
+
+    Parameters
+    ----------
+    q_peak : float
+        Peak response torque Q_peak [N*m] (magnitude).
+    yield_strength : float
+        sigma_0.2 [Pa].
+    alpha_t : float
+        Torsional stress concentration factor of the notch (>= 1).
+    bore : float
+        Bore diameter d_i [m].
+
+    References
+    ----------
+    UR I3 Rev.2, KR Ch 2 306.
+    """
+    rs = _rules(rules, UR_I3)
+    s_notched = rs.number("shaft_yield_safety_notched")
+    return _torsion_diameter(q_peak, yield_strength, bore, alpha_t, s_notched, rs)
+
+
+def required_diameter_torsion_ur_i3(
+    q_peak: float,
+    yield_strength: float,
+    bore: float = 0.0,
+    alpha_t: float = 1.0,
+    rules: RuleSet | str | None = None,
+) -> float:
+    """The larger of the plain-section and (for alpha_t > 1) notched-section diameters for Q_peak,
+    UR I3 Rev.2 [m]: a section with a notch must meet both (see the two functions above).
+
+    References
+    ----------
+    UR I3 Rev.2, KR Ch 2 306.
+    """
+    rs = _rules(rules, UR_I3)
+    d = required_diameter_torsion_plain_ur_i3(q_peak, yield_strength, bore, rs)
+    if _notch_factor(alpha_t) > 1.0:
+        d = max(d, required_diameter_torsion_notched_ur_i3(q_peak, yield_strength, alpha_t, bore, rs))
+    return d
+
+
+def _notch_factor(alpha_t: float) -> float:
     if not (math.isfinite(alpha_t) and alpha_t >= 1.0):
         raise RulesError(f"alpha_t must be >= 1, got {alpha_t!r}")
-    s = rs.number("shaft_yield_safety_notched" if alpha_t > 1.0 else "shaft_yield_safety_plain")
+    return float(alpha_t)
+
+
+def _torsion_diameter(
+    q_peak: float, yield_strength: float, bore: float, alpha_t: float, s: float, rs: RuleSet
+) -> float:
+    q = _positive("Q_peak", abs(q_peak), "N*m")
+    sy = _positive("yield strength", yield_strength, "Pa")
+    a = _notch_factor(alpha_t)
     coeff_mm = rs.number("shaft_torsion_coefficient")
-    c = (coeff_mm * 1e-3) ** 3 * alpha_t * (q / 1e3) * s / (sy / MPA)
+    c = (coeff_mm * 1e-3) ** 3 * a * (q / 1e3) * s / (sy / MPA)
     return _solve_hollow_diameter(c, _check_bore(bore))
 
 
@@ -191,9 +254,10 @@ def check_shaft_torsion_ur_i3(
     yield_strength: float,
     alpha_t: float = 1.0,
     rules: RuleSet | str | None = None,
-) -> CheckResult:
-    """Actual shaft diameter against the UR I3 Rev.2 diameter required for Q_peak (see
-    :func:`required_diameter_torsion_ur_i3`). Demand and capacity are diameters [m].
+) -> list[CheckResult]:
+    """Actual shaft diameter against the UR I3 Rev.2 diameters required for Q_peak: the plain-section
+    check (S = 1.5) always, and in a section with a notch (alpha_t > 1) also the notched check
+    (alpha_t * Q_peak, S = 1.0). Demand and capacity are diameters [m].
 
     References
     ----------
@@ -203,17 +267,31 @@ def check_shaft_torsion_ur_i3(
     _positive("d", d, "m")
     if not (0 <= bore < d):
         raise RulesError(f"bore must satisfy 0 <= bore < d = {d:g} m, got {bore!r}")
-    req = required_diameter_torsion_ur_i3(q_peak, yield_strength, bore, alpha_t, rs)
     rv = rs.value("shaft_torsion_coefficient")
-    plain = alpha_t == 1.0
-    s = rs.number("shaft_yield_safety_plain" if plain else "shaft_yield_safety_notched")
-    crit = (
-        f"d >= 210*cbrt(Q_peak*S/(sigma_0.2*(1 - d_i^4/d^4))) mm, S = {s:g} (plain section)"
-        if plain
-        else f"d >= 210*cbrt(alpha_t*Q_peak*S/(sigma_0.2*(1 - d_i^4/d^4))) mm, "
-        f"alpha_t = {alpha_t:g}, S = {s:g}"
-    )
-    return make_check("shaft diameter for Q_peak (yield)", req, d, "m", crit, rv.clause, rs.name, rv.status)
+    s_plain = rs.number("shaft_yield_safety_plain")
+    req = required_diameter_torsion_plain_ur_i3(q_peak, yield_strength, bore, rs)
+    crit = f"d >= 210*cbrt(Q_peak*S/(sigma_0.2*(1 - d_i^4/d^4))) mm, S = {s_plain:g} (plain section)"
+    out = [make_check("shaft diameter for Q_peak (yield)", req, d, "m", crit, rv.clause, rs.name, rv.status)]
+    if _notch_factor(alpha_t) > 1.0:
+        s_notch = rs.number("shaft_yield_safety_notched")
+        req_n = required_diameter_torsion_notched_ur_i3(q_peak, yield_strength, alpha_t, bore, rs)
+        crit_n = (
+            f"d >= 210*cbrt(alpha_t*Q_peak*S/(sigma_0.2*(1 - d_i^4/d^4))) mm, "
+            f"alpha_t = {alpha_t:g}, S = {s_notch:g} (in way of the notch)"
+        )
+        out.append(
+            make_check(
+                "shaft diameter for Q_peak at the notch (yield)",
+                req_n,
+                d,
+                "m",
+                crit_n,
+                rv.clause,
+                rs.name,
+                rv.status,
+            )
+        )
+    return out
 
 
 def required_diameter_bending_ur_i3(

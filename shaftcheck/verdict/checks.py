@@ -10,8 +10,8 @@ Per component the torque quantities come from the scan envelopes (DESIGN §6):
 
 Criteria (each a function of :mod:`shaftcheck.rules`):
 
-* shafts, Polar rules (``iacs-ur-i3-rev2``): required diameter for Q_peak, S = 1.5 plain / alpha_t with
-  S = 1.0 notched (KR Ch 2 306);
+* shafts, Polar rules (``iacs-ur-i3-rev2``): required diameter for Q_peak, S = 1.5 in the plain section
+  and, where the section has a notch (alpha_t > 1), also alpha_t * Q_peak with S = 1.0 (KR Ch 2 306);
 * shafts, Baltic rules (``fsicr-2017``): yield safety 1.3 on Q_peak and fatigue safety 1.5 on Q_Amax
   applied to the nominal shear stress (KR Ch 1 606.4, method DERIVED: docs/rules.md decision 9);
 * elastic couplings: Q_peak < 0.8 T_Kmax and, when rated, the three fatigue checks (KR Ch 2 306.5(7));
@@ -155,8 +155,10 @@ def shaft_ice_checks(
     safety factors (Baltic rules). ``q_peak``, ``q_amax`` [N*m]."""
     assert part.d is not None and part.yield_strength is not None
     if rules.name == UR_I3:
-        r = al.check_shaft_torsion_ur_i3(q_peak, part.d, part.d_i, part.yield_strength, part.alpha_t, rules)
-        return [("ur-i3-torsion", r, "peak")]
+        plain, *notched = al.check_shaft_torsion_ur_i3(
+            q_peak, part.d, part.d_i, part.yield_strength, part.alpha_t, rules
+        )
+        return [("ur-i3-torsion", plain, "peak")] + [("ur-i3-torsion-notched", r, "peak") for r in notched]
     y = al.check_shaft_fsicr_yield(q_peak, part.d, part.d_i, part.yield_strength, rules)
     tau_f = al.fatigue_shear_strength_ur_i3(part.yield_strength, ur_i3)
     f = al.check_shaft_fsicr_fatigue(q_amax, part.d, part.d_i, tau_f, rules)
