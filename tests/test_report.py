@@ -812,3 +812,42 @@ def test_markers_are_one_path_only_where_that_cannot_change_a_pixel():
     centres = (each.min(axis=1) + each.max(axis=1)) / 2
     assert np.allclose(centres, [[36 * k, 144 - 24 * k] for k in x], atol=1e-3)
     assert svg.count("<use") == 10  # the white-faced and the see-through markers, as matplotlib draws them
+
+
+def test_pdf_embeds_an_rgb_png_as_it_is_with_the_same_pixels():
+    # render._pngs_passed_through: WeasyPrint is given an RGB PNG's IDAT data as the PDF image stream
+    # instead of decoding and compressing it again; the pixels must be the PNG's, exactly (checked by
+    # decoding the PDF image with pypdf), and the stream must be the PNG's own zlib data.
+    import io
+    import zlib
+
+    from PIL import Image
+    from pypdf import PdfReader
+
+    from shaftcheck.report.render import html_to_pdf, png_image_stream
+
+    rng = np.random.default_rng(7)
+    pixels = rng.integers(0, 256, size=(37, 53, 3), dtype=np.uint8)  # odd sizes, incompressible
+    buf = io.BytesIO()
+    Image.fromarray(pixels, "RGB").save(buf, format="PNG")
+    png = buf.getvalue()
+    stream = png_image_stream(png)
+    assert stream is not None and len(zlib.decompress(stream)) == 37 * (1 + 53 * 3)  # filter byte + RGB
+    html = '<figure class="figure" id="fig1"><div class="svgwrap"><svg></svg></div></figure>'
+    pdf = html_to_pdf(html, {"fig1": png})
+    page = PdfReader(io.BytesIO(pdf)).pages[0]
+    (image,) = page.images
+    assert image.image.mode == "RGB" and np.array_equal(np.asarray(image.image), pixels)
+    xobjects = page["/Resources"]["/XObject"]
+    (raw,) = [xobjects[n].get_object() for n in xobjects if xobjects[n].get_object()["/Subtype"] == "/Image"]
+    assert raw._data == stream  # the PNG's own compressed data (pypdf keeps a stream's bytes as read)
+    # what is not an 8-bit RGB non-interlaced PNG is left to WeasyPrint
+    for mode in ("RGBA", "L"):
+        other = io.BytesIO()
+        Image.fromarray(pixels[..., 0] if mode == "L" else np.dstack([pixels, pixels[..., :1]]), mode).save(
+            other, format="PNG"
+        )
+        assert png_image_stream(other.getvalue()) is None
+    interlaced = png[:28] + b"\x01" + png[29:]  # IHDR's interlace method byte (Pillow writes no Adam7)
+    assert png_image_stream(interlaced) is None
+    assert png_image_stream(b"GIF89a") is None and png_image_stream(png[:40]) is None

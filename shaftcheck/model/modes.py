@@ -33,8 +33,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.linalg import eig, eigh
-from scipy.optimize import linear_sum_assignment
 
 from shaftcheck.errors import ModelError
 from shaftcheck.model import joints as jk
@@ -504,6 +502,9 @@ def damped_modes(
     l1, l2) gives omega_d = 0, zeta = -(l1 + l2) / (2 sqrt(l1 l2)). Rigid-body modes get
     omega_d = 0 and zeta = None.
     """
+    from scipy.linalg import eig  # here, not at the top: reading saved results needs no scipy
+    from scipy.optimize import linear_sum_assignment
+
     n = M.shape[0]
     A = np.zeros((2 * n, 2 * n))
     A[:n, n:] = np.eye(n)
@@ -577,6 +578,8 @@ def modal_analysis(
     M, C, K = linear_matrices(line, betas, speed)
     names = coordinate_names(line)
     check_mass_matrix(M, names)
+    from scipy.linalg import eigh
+
     w2, phi = eigh(K, M)
     top = float(np.max(np.abs(w2))) if w2.size else 0.0
     rigid = np.zeros(w2.size, dtype=bool)

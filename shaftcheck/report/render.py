@@ -24,12 +24,13 @@ from __future__ import annotations
 
 import base64
 import contextlib
+import gc
 import io
 import logging
 import os
 import re
 import warnings
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -238,11 +239,89 @@ def html_to_pdf(html: str, images: Mapping[str, bytes] | None = None) -> bytes:
     weasyprint = _import_weasyprint()
     fetcher = _figure_fetcher(weasyprint, images) if images else None
     source = pdf_source(html, images, by_url=fetcher is not None)
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), _pngs_passed_through(weasyprint), _no_cyclic_gc():
         warnings.simplefilter("ignore", DeprecationWarning)
         logging.getLogger("weasyprint").setLevel(logging.ERROR)
         logging.getLogger("fontTools").setLevel(logging.ERROR)
         return weasyprint.HTML(string=source, base_url=None, url_fetcher=fetcher).write_pdf()
+
+
+@contextlib.contextmanager
+def _no_cyclic_gc() -> Iterator[None]:
+    """Python's cyclic garbage collector off while WeasyPrint lays the dossier out and writes it.
+
+    The layout allocates millions of small objects, so the collector runs its full collections many
+    times, and each traverses every object of the process: after the analysis and the verdict imports
+    (numpy, scipy, numba) that doubled the time of the PDF write (13.7 s against 7.8 s measured for
+    the main example's dossier). Memory is reclaimed by reference counting meanwhile; what is cyclic
+    waits for the next collection after the write (the peak stays below 300 MB for that dossier)."""
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
+_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def png_image_stream(png: bytes) -> bytes | None:
+    """The image data of an 8-bit RGB, non-interlaced PNG as a PDF image stream takes it, else None.
+
+    A PDF image with ``/FlateDecode`` and ``/DecodeParms << /Predictor 15 /Colors 3 /Columns w >>``
+    holds exactly the concatenated IDAT chunks of such a PNG (zlib data of rows with PNG filter
+    bytes; PDF 32000-1:2008, 7.4.4.4), so the PNG need not be decoded and encoded again."""
+    if not png.startswith(_PNG_SIGNATURE):
+        return None
+    pos, idat = len(_PNG_SIGNATURE), []
+    while pos + 8 <= len(png):
+        length = int.from_bytes(png[pos : pos + 4], "big")
+        kind = png[pos + 4 : pos + 8]
+        body = png[pos + 8 : pos + 8 + length]
+        if len(body) != length:
+            return None
+        if kind == b"IHDR":
+            # width, height, bit depth 8, colour type 2 (RGB), compression 0, filter 0, interlace 0
+            if length != 13 or body[8:13] != bytes((8, 2, 0, 0, 0)):
+                return None
+        elif kind == b"IDAT":
+            idat.append(body)
+        elif kind == b"IEND":
+            return b"".join(idat) or None
+        pos += 12 + length
+    return None
+
+
+@contextlib.contextmanager
+def _pngs_passed_through(weasyprint: Any) -> Iterator[None]:
+    """While WeasyPrint writes a PDF, let it embed an RGB PNG's image data as it is (png_image_stream)
+    instead of decoding the PNG and compressing it again with Pillow (~0.2 s for each of the dossier's
+    200-dpi figures). The pixels in the PDF are the same.
+
+    WeasyPrint (up to 68 at least) turns a raster image into a PDF stream with its
+    ``RasterImage._get_png_data(pillow_image)``, given the image as Pillow opened it from the PNG's
+    bytes; that is replaced for the duration of the write, and anything else (another image type, a
+    converted image, a WeasyPrint without that method) gets WeasyPrint's own code."""
+    raster = getattr(getattr(weasyprint, "images", None), "RasterImage", None)
+    original = vars(raster).get("_get_png_data") if raster is not None else None
+    if not isinstance(original, staticmethod):
+        yield
+        return
+    encode = original.__func__
+
+    def get_png_data(pillow_image: Any) -> bytes:
+        fp = getattr(pillow_image, "fp", None)
+        raw = fp.getvalue() if isinstance(fp, io.BytesIO) and pillow_image.format == "PNG" else None
+        stream = png_image_stream(raw) if raw is not None and pillow_image.mode == "RGB" else None
+        return stream if stream is not None else encode(pillow_image)
+
+    raster._get_png_data = staticmethod(get_png_data)
+    try:
+        yield
+    finally:
+        raster._get_png_data = original
 
 
 def _formats(formats: Iterable[str] | str) -> list[str]:

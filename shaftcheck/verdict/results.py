@@ -24,7 +24,6 @@ import numpy as np
 
 from shaftcheck._version import __version__
 from shaftcheck.atomic import write_text
-from shaftcheck.errors import ShaftcheckError
 from shaftcheck.model.campbell import CampbellResult
 from shaftcheck.model.modes import ModalResult, body_speed_factors
 from shaftcheck.model.shaftline import ShaftLine
@@ -33,15 +32,11 @@ from shaftcheck.scan.result import ScanResult
 from shaftcheck.spec.schema import Spec
 from shaftcheck.verdict import quantities as qty
 from shaftcheck.verdict.checks import evaluate
+from shaftcheck.verdict.document import SCHEMA, ResultsError
 
-SCHEMA = "shaftcheck.results/1"
 ANGLE_STEP_DEG = 0.5  # excitation curves: propeller angle grid
 SPECTRUM_MAX_ORDER_PER_BLADE = 10  # order spectrum kept up to 10 Z
 SUMMARY_TABLE_STEP = 2.0 * math.pi / 7200.0  # 0.05 deg: puts every pulse edge on a grid point
-
-
-class ResultsError(ShaftcheckError):
-    """A results document cannot be read or is not a shaftcheck results document."""
 
 
 # --------------------------------------------------------------------------------------------------
@@ -412,26 +407,3 @@ def save_results(doc: dict[str, Any], path: str | os.PathLike[str]) -> None:
     if doc.get("schema") != SCHEMA:
         raise ResultsError(f"not a results document (schema {doc.get('schema')!r}, expected {SCHEMA!r})")
     write_text(path, json.dumps(doc, allow_nan=False, ensure_ascii=False, separators=(",", ":")))
-
-
-def load_results(path: str | os.PathLike[str]) -> dict[str, Any]:
-    """Read a results document; ResultsError when it cannot be read, is not JSON or is not
-    ``"shaftcheck.results/1"``."""
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ResultsError(f"{p}: no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ResultsError(f"{p}: cannot read the file: {exc}") from None
-    try:
-        doc = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise ResultsError(f"{p}:{exc.lineno}:{exc.colno}: not valid JSON: {exc.msg}") from None
-    if not isinstance(doc, dict) or doc.get("schema") != SCHEMA:
-        got = doc.get("schema") if isinstance(doc, dict) else type(doc).__name__
-        raise ResultsError(f"{p}: not a shaftcheck results document (schema {got!r}, expected {SCHEMA!r})")
-    for key in ("checks", "verdict"):
-        if key not in doc:
-            raise ResultsError(f"{p}: results document without {key!r}")
-    return doc
