@@ -402,9 +402,10 @@ def check_document(data: bytes) -> str:
     return "valid"
 
 
-# CI budget: 250 documents, about 7 s (up to 15 s when the 2-core machine is shared)
+# CI budget: 120 documents (~4 s idle; 250 took 34 s on a busy day of the shared 2-core machine). The
+# long run with the same strategies and checks, 20 000 documents: benchmarks/fuzz_spec.py
 @settings(
-    max_examples=250,
+    max_examples=120,
     deadline=None,
     database=None,
     derandomize=True,  # CI runs the same documents every time; the long run explores (benchmarks/)

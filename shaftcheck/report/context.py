@@ -1331,7 +1331,7 @@ class DossierBuilder:
             [
                 "integrator",
                 "Newmark average acceleration (γ = 1/2, β_N = 1/4); Newton iteration with the iteration "
-                "matrix held over steps (formed again every 8 steps, on a change of step or a slow "
+                "matrix held over steps (formed again every 32 steps, on a change of step or a slow "
                 "contraction), all start phases of a grid point advanced together",
             ],
             ["time step Δt", dt_text],

@@ -14,8 +14,15 @@ iteration is a Newton method with a *held* iteration matrix (a chord method):
   (RHO_ONE_PASS); elsewhere every step takes at least two. The converged state solves the exact
   residual to round-off; the held matrix only changes how fast.
 
-Every decision is made per lane (a converged lane stops moving; a refresh is stored only for the lanes
-that asked for it), so a lane's numbers do not depend on the other lanes of its batch.
+Every decision is made per lane (a converged lane stops moving; a matrix is formed only for the lanes
+that asked for it and are still iterating), so a lane's numbers do not depend on the other lanes of its
+batch. One more thing makes that exact: a lane that converges while others iterate on is still
+evaluated in the batch's further iterations (at its accepted state, with a zero increment), and those
+evaluations would leave other bits in its rows than the evaluation it converged on; its evaluation
+results are therefore kept when it converges and put back at the end of the step (_copy_evaluation).
+The periodic refresh was every 8 steps; every 32 (run.SolverSettings) forms the matrix 0.053 instead
+of 0.125 times per step on the main example, ~10 % less time, with envelopes within 2e-8 of the peak
+of those at 8 on the three examples (the iteration tolerance's level).
 
 Staggered coupling: each iteration is one sweep of the decoupling algorithm (torsion with the
 inclinations held, then the inclinations with the torsion updated; linalg.lu_solve with ``split``),
@@ -41,6 +48,7 @@ from shaftcheck.solver.records import (
     F_FIXED,
     GOING,
     H_K,
+    KEPT,
     QN,
     QSAVE,
     R0,
@@ -82,15 +90,15 @@ RHO_SAFETY = 10.0
 
 @_jit
 def refresh_matrix(sy, ice, L, W, h, t, staggered):
-    """Form and factor the iteration matrix of the lanes flagged REFRESH at their current q, and
-    install it for them.
+    """Form and factor the iteration matrix of the lanes flagged STALE (to be refreshed and not yet
+    converged in this step) at their current q, and install it for them.
 
     Expects the residual at the current q in L.coord[R]; restores it and q, v, a afterwards (the
     other evaluation results in L are those of the last perturbed column for the refreshed lanes)."""
     C = L.coord
     n = C.shape[1]
     fixed = sy.coord_flags[F_FIXED]
-    flag = L.flag[REFRESH]
+    flag = L.flag[STALE]  # flagged REFRESH and still iterating (solve_step)
     Kn = L.Knew
     for i in range(n):
         r0, r = C[R0, i], C[R, i]
@@ -169,6 +177,41 @@ def predict(sy, L, W, h, extrapolate):
 
 
 @_jit
+def _copy_evaluation(L, W, n, restore):
+    """Copy the evaluation results of the lanes with L.lane[GOING] = 1 into the kept rows, or back
+    from them (``restore``): body, joint, spring and lane rows, and the coordinate rows R and DLAST."""
+    mask = L.lane[GOING]
+    _copy_rows(L.body, L.kept_body, mask, W, restore)
+    _copy_rows(L.joint, L.kept_joint, mask, W, restore)
+    for e in range(L.spring_T.shape[0]):
+        _copy_lanes(L.spring_T[e], L.kept_spring[e], mask, W, restore)
+    # every lane row but GOING (the mask itself)
+    for r in range(L.lane.shape[0]):
+        if r != GOING:
+            _copy_lanes(L.lane[r], L.kept_lane[r], mask, W, restore)
+    for i in range(n):
+        _copy_lanes(L.coord[R, i], L.kept_coord[0, i], mask, W, restore)
+        _copy_lanes(L.coord[DLAST, i], L.kept_coord[1, i], mask, W, restore)
+
+
+@_jit
+def _copy_rows(live, kept, mask, W, restore):
+    for r in range(live.shape[0]):
+        for k in range(live.shape[1]):
+            _copy_lanes(live[r, k], kept[r, k], mask, W, restore)
+
+
+@_jit
+def _copy_lanes(live, kept, mask, W, restore):
+    if restore:
+        for p in range(W):
+            live[p] = kept[p] if mask[p] != 0.0 else live[p]
+    else:
+        for p in range(W):
+            kept[p] = live[p] if mask[p] != 0.0 else kept[p]
+
+
+@_jit
 def solve_step(sy, ice, cfg, L, W, h, t_new, force_refresh, extrapolate, status):
     """Advance every active lane by one step of size ``h`` to time ``t_new`` (module docstring).
 
@@ -184,6 +227,7 @@ def solve_step(sy, ice, cfg, L, W, h, t_new, force_refresh, extrapolate, status)
     fixed = sy.coord_flags[F_FIXED]
     isbeta = sy.coord_flags[F_BETA]
     act, conv, refresh, stale = L.flag[ACTIVE], L.flag[CONV], L.flag[REFRESH], L.flag[STALE]
+    kept = L.flag[KEPT]
     rho_l, delta, hk, age = L.lane[RHO], L.lane[DELTA], L.lane[H_K], L.lane[RHO_AGE]
     dmax, qmax, bchg, bmax = L.lane[T0], L.lane[T1], L.lane[T2], L.lane[T3]
     going = L.lane[GOING]
@@ -196,11 +240,13 @@ def solve_step(sy, ice, cfg, L, W, h, t_new, force_refresh, extrapolate, status)
     predict(sy, L, W, h, extrapolate)
     for p in range(W):
         conv[p] = not act[p]
+        kept[p] = False
         evals[p] = 0
         delta[p] = np.inf
         refresh[p] = act[p] and (refresh[p] or force_refresh or hk[p] != h)
     iters = 0
     formed = 0
+    any_kept = False
     for it in range(cfg.max_iter):
         iters = it + 1
         residual(sy, ice, L, W, h, t_new)
@@ -283,6 +329,22 @@ def solve_step(sy, ice, cfg, L, W, h, t_new, force_refresh, extrapolate, status)
             all_done = all_done and conv[p]
         if all_done:
             break
+        # lanes that converged in this iteration while others go on: keep their evaluation results
+        # (the next evaluations overwrite them; restored below), so that what a lane computes never
+        # depends on the lanes it shares a batch with
+        any_new = False
+        for p in range(W):
+            new = conv[p] and going[p] != 0.0
+            going[p] = 1.0 if new else 0.0
+            kept[p] = kept[p] or new
+            any_new = any_new or new
+        if any_new:
+            any_kept = True
+            _copy_evaluation(L, W, n, False)
+    if any_kept:
+        for p in range(W):
+            going[p] = 1.0 if kept[p] else 0.0
+        _copy_evaluation(L, W, n, True)
     for p in range(W):
         if act[p] and not conv[p] and status[p] == ST_OK:
             status[p] = ST_COUPLING if staggered else ST_NEWTON

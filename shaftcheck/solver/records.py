@@ -90,9 +90,10 @@ N_JOINT_ROWS = 5
 ) = range(25)
 N_LANE_ROWS = 25
 # flag rows [.., W]: converged in this step, refresh the matrix, still marching, matrix formed in this
-# iteration (its evaluation results are those of a perturbed column)
-CONV, REFRESH, ACTIVE, STALE = range(4)
-N_FLAG_ROWS = 4
+# iteration (its evaluation results are those of a perturbed column), evaluation results kept at
+# convergence while other lanes of the batch iterate on (restored at the end of the step)
+CONV, REFRESH, ACTIVE, STALE, KEPT = range(5)
+N_FLAG_ROWS = 5
 
 # ---- Envelope --------------------------------------------------------------------------------
 # spring rows [.., ns, W]: max, min, largest |T|, its time, and the previous step's T and dT/dt
@@ -184,6 +185,13 @@ class Lanes(NamedTuple):
     status: np.ndarray  # int64 [W] status of a side step (snapshots)
     K: np.ndarray  # [n, n, W] LU factors of the iteration matrix
     Knew: np.ndarray  # [n, n, W] matrix being formed
+    # a converged lane's evaluation results (body, joint, spring and lane rows; coord rows R, DLAST)
+    # while the other lanes of its batch iterate on, so that its bits do not depend on its batch
+    kept_body: np.ndarray  # [N_BODY_ROWS, nb, W]
+    kept_joint: np.ndarray  # [N_JOINT_ROWS, nj, W]
+    kept_spring: np.ndarray  # [ns, W]
+    kept_lane: np.ndarray  # [N_LANE_ROWS, W]
+    kept_coord: np.ndarray  # [2, n, W]: R, DLAST
 
 
 class Envelope(NamedTuple):
@@ -237,6 +245,11 @@ def new_lanes(n: int, nb: int, nj: int, ns: int, width: int) -> Lanes:
         status=np.zeros(width, dtype=np.int64),
         K=np.zeros((n, n, width)),
         Knew=np.zeros((n, n, width)),
+        kept_body=np.zeros((N_BODY_ROWS, nb, width)),
+        kept_joint=np.zeros((N_JOINT_ROWS, nj, width)),
+        kept_spring=np.zeros((ns, width)),
+        kept_lane=np.zeros((N_LANE_ROWS, width)),
+        kept_coord=np.zeros((2, n, width)),
     )
 
 

@@ -69,7 +69,9 @@ class SolverSettings:
     tail_revolutions: float = 1.0
     min_prop_speed: float = 0.0  # rad/s; at or below it the propeller counts as stalled
     extrema: str = "hermite"  # or 'steps'
-    refresh_every: int = 8
+    # 32: on the main example 0.053 matrices per step instead of 0.125 at 8 and ~10 % less time per
+    # phase-step; envelopes within 2e-8 of the peak of those at 8 (solver/newton.py docstring)
+    refresh_every: int = 32
     rho_refresh: float = 0.05
     min_iter: int = 1
 
