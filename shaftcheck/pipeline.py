@@ -671,6 +671,8 @@ def simulate_point(
 ):
     """One transient ice run with full histories and energy bookkeeping (``shaftcheck simulate``).
 
+    ``beta_deg`` [deg]: the initial inclination of every joint; None: each joint at its design beta.
+
     Uses exactly the scan's procedure (steady state, snapshot at the phase, ice sequence, tail), so
     its peaks equal the scan envelope at the same grid point."""
     from shaftcheck.scan.unit import unit_history
@@ -681,8 +683,11 @@ def simulate_point(
     nj = len(line.joints)
     if beta_deg is not None:  # one inclination for every joint, as an entry of analysis.inclinations
         beta, design = math.radians(beta_deg), None
-    else:  # the plan's first inclination (each joint at its design beta without analysis.inclinations)
-        beta, design = plan.betas[0], plan.beta_values(0, nj)
+    elif line.joints:  # each joint at its design beta (whatever analysis.inclinations scans), labelled
+        # by the propeller-side one as the scan labels a design point
+        beta, design = float(line.joints[-1].beta0), [float(j.beta0) for j in line.joints]
+    else:
+        beta, design = 0.0, None
     p = single_point_plan(plan, line, case, rpm, beta, phase_deg, spec, design)
     inputs = scan_inputs(line, p)
     h = unit_history(inputs.system, inputs.coord_ratios, p, (0, 0, 0), phase_deg, inputs.ice[(0, 0)])

@@ -121,6 +121,18 @@ def test_bad_figure_suffix_is_exit_2(tmp_path):
     assert not (tmp_path / "c.txt").exists()
 
 
+def test_speed_and_beta_take_units(tmp_path):
+    path = write(tmp_path, SMALL)
+    plain = json.loads(run(path, "--json", "--speed", "600").stdout)
+    assert plain["ok"] is True
+    assert json.loads(run(path, "--json", "--speed", "600 rpm").stdout) == plain
+    # 20*pi rad/s = 600 rpm
+    other = json.loads(run(path, "--json", "--speed", f"{20 * math.pi!r} rad/s").stdout)
+    assert other["propeller_speed_rpm"] == pytest.approx(600.0, rel=1e-14)
+    r = run(path, "--json", "--speed", "600 N")
+    assert r.exit_code == 2 and json.loads(r.stdout)["error"].startswith("--speed '600 N'")
+
+
 def test_bad_options_are_exit_2(tmp_path):
     path = write(tmp_path, SMALL)
     r = run(path, "--json", "--beta", "50")

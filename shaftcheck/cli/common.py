@@ -98,6 +98,26 @@ def load_spec_or_exit(path: Path, as_json: bool = False):  # -> Spec
         handle_errors(exc, as_json)
 
 
+# what a command-line quantity may be, with the unit its option is stated in
+_OPTION_UNITS = {
+    "speed": ("SPEED", "rpm", 60.0 / (2.0 * math.pi)),
+    "angle": ("ANGLE", "deg", 180.0 / math.pi),
+}
+
+
+def option_quantity(text: str, option: str, kind: str, as_json: bool = False) -> float:
+    """A command-line quantity in the unit its option is stated in (rpm for ``kind`` "speed", deg for
+    "angle"), read as the spec file reads one: a bare number in that unit, or a number with a unit
+    ('570 rpm', '59.7 rad/s', '0.1 rad'). Anything else is exit 2 naming the option."""
+    from shaftcheck.spec import units
+
+    name, unit, from_si = _OPTION_UNITS[kind]
+    try:
+        return units.to_si(text.strip(), getattr(units, name)) * from_si
+    except ValueError as exc:
+        fail(f"{option} {text!r}: {exc} (a number of {unit}, or one with a unit)", Exit.BAD_INPUT, as_json)
+
+
 def os_reason(exc: OSError) -> str:
     """An OSError in words: the system's message, and the file it names when there is one."""
     reason = exc.strerror or str(exc)

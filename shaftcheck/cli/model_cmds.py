@@ -19,6 +19,7 @@ from shaftcheck.cli.common import (
     fail,
     handle_errors,
     load_spec_or_exit,
+    option_quantity,
     print_json,
     stdout_console,
 )
@@ -60,14 +61,19 @@ def _fmt(x: float | None, spec: str = ".4g") -> str:
 @app.command("modes")
 def modes(
     file: Annotated[Path, typer.Argument(help="vessel.yaml specification")],
-    beta: Annotated[
-        float | None,
-        typer.Option("--beta", help="inclination of every Cardan joint, deg (default: the design values)"),
-    ] = None,
-    speed: Annotated[
-        float | None,
+    beta_text: Annotated[
+        str | None,
         typer.Option(
-            "--speed", help="propeller speed, rpm, for the linearised propeller damping (default: MCR)"
+            "--beta",
+            help="inclination of every Cardan joint: deg, or with a unit (default: the design values)",
+        ),
+    ] = None,
+    speed_text: Annotated[
+        str | None,
+        typer.Option(
+            "--speed",
+            help="propeller speed for the linearised propeller damping: rpm, or with a unit "
+            "('570 rpm') (default: MCR)",
         ),
     ] = None,
     plot_modes: Annotated[
@@ -79,6 +85,8 @@ def modes(
     as_json: Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")] = False,
 ) -> None:
     """Natural frequencies, damping, mode shapes and Campbell crossings of the linearised line."""
+    beta = None if beta_text is None else option_quantity(beta_text, "--beta", "angle", as_json)
+    speed = None if speed_text is None else option_quantity(speed_text, "--speed", "speed", as_json)
     fmt_modes = _figure_format(plot_modes, as_json) if plot_modes is not None else None
     fmt_campbell = _figure_format(campbell_out, as_json) if campbell_out is not None else None
     if beta is not None and not (math.isfinite(beta) and 0.0 <= beta < 45.0):

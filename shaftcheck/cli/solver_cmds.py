@@ -9,17 +9,32 @@ import typer
 
 from shaftcheck.atomic import write_bytes, write_text
 from shaftcheck.cli import app
-from shaftcheck.cli.common import Exit, console, fail, handle_errors, load_spec_or_exit, print_json
+from shaftcheck.cli.common import (
+    Exit,
+    console,
+    fail,
+    handle_errors,
+    load_spec_or_exit,
+    option_quantity,
+    print_json,
+)
 
 
 @app.command()
 def simulate(
     file: Path = typer.Argument(..., help="vessel.yaml"),
     case: int = typer.Option(..., "--case", min=1, max=4, help="rule ice excitation case 1-4"),
-    speed: float = typer.Option(..., "--speed", help="propeller speed, rpm"),
-    phase: float = typer.Option(0.0, "--phase", help="ice start phase against the first joint, deg"),
-    beta: float | None = typer.Option(
-        None, "--beta", help="initial inclination beta0, deg (default: design)"
+    speed_text: str = typer.Option(
+        ..., "--speed", help="propeller speed: rpm, or with a unit ('570 rpm', '59.7 rad/s')"
+    ),
+    phase_text: str = typer.Option(
+        "0", "--phase", help="ice start phase against the first joint: deg, or with a unit ('0.5 rad')"
+    ),
+    beta_text: str | None = typer.Option(
+        None,
+        "--beta",
+        help="initial inclination beta0 of every joint: deg, or with a unit (default: each joint at "
+        "its design beta, whatever analysis.inclinations lists)",
     ),
     plot: Path | None = typer.Option(None, "--plot", help="write torque/speed/beta plot (.png, .svg, .pdf)"),
     csv: Path | None = typer.Option(None, "--csv", help="write the time histories as CSV"),
@@ -31,6 +46,9 @@ def simulate(
     from shaftcheck.model import build_model
     from shaftcheck.pipeline import simulate_point
 
+    speed = option_quantity(speed_text, "--speed", "speed", as_json)
+    phase = option_quantity(phase_text, "--phase", "angle", as_json)
+    beta = None if beta_text is None else option_quantity(beta_text, "--beta", "angle", as_json)
     spec = load_spec_or_exit(file, as_json)
     if not (math.isfinite(speed) and speed > 0):
         fail(f"--speed must be a positive number of rpm, got {speed:g}", Exit.BAD_INPUT, as_json)

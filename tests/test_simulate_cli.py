@@ -1,0 +1,76 @@
+"""``shaftcheck simulate`` on the command line: quantities with units, the default inclination, errors."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from shaftcheck.cli import app
+
+# the main example with a short settling run and scanned inclinations that differ from the joints'
+# design beta (5 deg at both joints)
+ANALYSIS = """analysis:
+  speeds: {from: 300 rpm, to: 105 %, step: 150 rpm}
+  inclinations: [3 deg, 8 deg]
+  settle_revolutions: 3
+"""
+
+
+@pytest.fixture(scope="module")
+def spec_file(examples: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    text = (examples / "polar_tug.yaml").read_text(encoding="utf-8")
+    path = tmp_path_factory.mktemp("simulate") / "tug.yaml"
+    path.write_text(text[: text.index("\nanalysis:") + 1] + ANALYSIS, encoding="utf-8")
+    return path
+
+
+def simulate(spec_file: Path, *args: str) -> tuple[int, dict]:
+    r = CliRunner().invoke(app, ["simulate", str(spec_file), "--case", "1", "--json", *args])
+    return r.exit_code, json.loads(r.stdout)
+
+
+def test_default_inclination_is_each_joints_design_beta(spec_file: Path) -> None:
+    # analysis.inclinations lists 3 and 8 deg; without --beta the run starts at the design 5 deg (issue:
+    # the help said "design" while the first listed inclination was used)
+    code, d = simulate(spec_file, "--speed", "450")
+    assert code == 0, d
+    assert d["point"]["beta0_deg"] == pytest.approx(5.0, abs=1e-12)
+    beta = d["peaks"]["beta_deg"]["UJ2"]  # the moving inclination starts at its design 5 deg
+    assert beta["min"] <= 5.0 <= beta["max"] and 4.5 < beta["min"] and beta["max"] < 5.5
+    code, d3 = simulate(spec_file, "--speed", "450", "--beta", "3")
+    assert code == 0 and d3["point"]["beta0_deg"] == pytest.approx(3.0, abs=1e-12)
+    assert d3["peaks"]["beta_deg"]["UJ2"]["max"] < 4.0
+
+
+def test_speed_phase_and_beta_take_units_as_the_spec_does(spec_file: Path) -> None:
+    code, plain = simulate(spec_file, "--speed", "450", "--phase", "30", "--beta", "5")
+    assert code == 0, plain
+    code, units = simulate(spec_file, "--speed", "450 rpm", "--phase", "30 deg", "--beta", "5 deg")
+    assert code == 0 and units == plain  # the same run, bit for bit
+    # 0.5 rad = 28.6479 deg; 47.1238898 rad/s = 450.000 rpm (to the digits given)
+    code, rad = simulate(spec_file, "--speed", "47.12388980384690 rad/s", "--phase", "0.5 rad", "--beta", "5")
+    assert code == 0, rad
+    assert rad["point"]["speed_rpm"] == pytest.approx(450.0, rel=1e-14)
+    assert rad["point"]["phase_deg"] == pytest.approx(math.degrees(0.5), rel=1e-14)
+
+
+@pytest.mark.parametrize(
+    ("option", "value", "says"),
+    [
+        ("--speed", "450 kg", "--speed '450 kg'"),
+        ("--speed", "fast", "--speed 'fast'"),
+        ("--phase", "30 m", "--phase '30 m'"),
+        ("--beta", "nan", "--beta 'nan'"),
+    ],
+)
+def test_bad_quantities_are_exit_2_naming_the_option(
+    spec_file: Path, option: str, value: str, says: str
+) -> None:
+    args = {"--speed": "450", option: value}
+    flat = [x for kv in args.items() for x in kv]
+    code, d = simulate(spec_file, *flat)
+    assert code == 2 and d["ok"] is False and d["error"].startswith(says), d
