@@ -47,7 +47,7 @@ ICE_TABLE_STEP = 2 * math.pi / 7200
 
 
 def _cases(spec: Spec) -> list[int]:
-    return [1, 2, 3, 4] if spec.analysis.cases == "all" else sorted(set(spec.analysis.cases))
+    return spec.analysis.case_numbers()
 
 
 def _betas(spec: Spec, line: ShaftLine) -> tuple[list[float], list[list[float]]]:

@@ -111,10 +111,35 @@ def test_excitation_speed_option(spec_file: Path) -> None:
     assert "speed given" in q["speed"]["basis"]
 
 
+def test_excitation_follows_the_spec_cases(tmp_path: Path) -> None:
+    # analysis.cases [1, 3]: those two by default; --case 4 is shown but marked as not analysed
+    d = copy.deepcopy(SPEC)
+    d["analysis"] = {"cases": [3, 1]}
+    p = tmp_path / "vessel.yaml"
+    p.write_text(yaml.safe_dump(d, sort_keys=False), encoding="utf-8")
+    data = json.loads(runner.invoke(app, ["excitation", str(p), "--json"]).stdout)
+    assert [c["case"] for c in data["cases"]] == [1, 3] and data["analysis_cases"] == [1, 3]
+    assert all(c["analysed"] for c in data["cases"])
+    r = runner.invoke(app, ["excitation", str(p), "--case", "4", "--json"])
+    (c4,) = json.loads(r.stdout)["cases"]
+    assert c4["case"] == 4 and c4["analysed"] is False
+    r = runner.invoke(app, ["excitation", str(p), "--case", "4"])
+    assert r.exit_code == 0 and "case 4 is not among the spec's analysis.cases [1, 3]" in r.stdout
+
+
+def test_excitation_speed_takes_a_unit(spec_file: Path) -> None:
+    def q_max(speed: str) -> dict:
+        r = runner.invoke(app, ["excitation", str(spec_file), "--speed", speed, "--json"])
+        return json.loads(r.stdout)["q_max"]
+
+    assert q_max("200") == q_max("200 rpm")
+
+
 @pytest.mark.parametrize(
     ("args", "message"),
     [
         (["--case", "5"], "--case"),
+        (["--speed", "200 kg"], "--speed '200 kg'"),
         (["--speed", "-3"], "--speed"),
         (["--plot", "out.pdf"], ".png or .svg"),
     ],

@@ -174,13 +174,15 @@ _PLOT_STEPS_PER_REV = 3600  # 0.1 deg: every pulse start/end and ramp knee of th
 def excitation_cmd(
     file: Annotated[Path, typer.Argument(help="Vessel specification (vessel.yaml).")],
     case: Annotated[
-        int | None, typer.Option("--case", help="Only this excitation case (1-4); default all.")
+        int | None,
+        typer.Option("--case", help="Only this excitation case (1-4); default: the spec's analysis.cases."),
     ] = None,
-    speed: Annotated[
-        float | None,
+    speed_text: Annotated[
+        str | None,
         typer.Option(
             "--speed",
-            help="Propeller speed in rpm for Q_max; default: the rule choice (bollard / 0.85 n_n / n_n).",
+            help="Propeller speed for Q_max: rpm, or with a unit ('570 rpm'); default: the rule choice "
+            "(bollard / 0.85 n_n / n_n).",
         ),
     ] = None,
     plot: Annotated[
@@ -198,6 +200,7 @@ def excitation_cmd(
     """
     if case is not None and case not in (1, 2, 3, 4):
         common.fail(f"--case must be 1, 2, 3 or 4 (got {case})", common.Exit.BAD_INPUT, as_json)
+    speed = None if speed_text is None else common.option_quantity(speed_text, "--speed", "speed", as_json)
     if speed is not None and not (math.isfinite(speed) and speed > 0):
         common.fail(f"--speed must be a positive number of rpm (got {speed})", common.Exit.BAD_INPUT, as_json)
     if plot is not None and plot.suffix.lower() not in (".png", ".svg"):
@@ -210,7 +213,8 @@ def excitation_cmd(
     try:
         rs = load_ruleset(spec.vessel.rules)
         qd = q_max_for_spec(spec, rs, None if speed is None else speed * 2 * math.pi / 60)
-        cases = [case] if case is not None else [1, 2, 3, 4]
+        analysed = spec.analysis.case_numbers()
+        cases = [case] if case is not None else analysed
         results = []
         for c in cases:
             params = milling_for_spec(spec, c, rs)
@@ -243,8 +247,14 @@ def excitation_cmd(
                 "ruleset": {"name": rs.name, "sha256": rs.digest()},
                 "q_max": qd.to_dict(),
                 "cases": [
-                    {**s, "angle_of_peak_deg": math.degrees(s["angle_of_peak"])} for _, _, s in results
+                    {
+                        **s,
+                        "angle_of_peak_deg": math.degrees(s["angle_of_peak"]),
+                        "analysed": p.case in analysed,
+                    }
+                    for p, _, s in results
                 ],
+                "analysis_cases": analysed,
                 "files": files,
             }
         )
@@ -288,6 +298,14 @@ def excitation_cmd(
         highlight=False,
         markup=False,
     )
+    for params, _, _ in results:
+        if params.case not in analysed:
+            out.print(
+                f"note: case {params.case} is not among the spec's analysis.cases {analysed}: shown as "
+                "the rule defines it, not analysed by 'shaftcheck run'",
+                highlight=False,
+                markup=False,
+            )
     notes = sorted({n for params, _, _ in results for n in params.notes})
     for n in notes:
         out.print(f"note: {n}", highlight=False, markup=False)

@@ -750,6 +750,10 @@ class Analysis(StrictModel):
             raise ValueError("cases are listed twice")
         return v
 
+    def case_numbers(self) -> list[int]:
+        """The excitation cases the analysis covers, ascending (1-4 for 'all')."""
+        return [1, 2, 3, 4] if self.cases == "all" else sorted(set(self.cases))
+
     @field_validator("dt", mode="before")
     @classmethod
     def _dt(cls, v: Any) -> Any:
