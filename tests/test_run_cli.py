@@ -133,6 +133,11 @@ def test_diff_reports_the_flip(compliant, small_coupling, tmp_path):
     assert d["flips"][0]["direction"] == "pass->fail" and d["input"]["changed"] is True
     r = run("diff", new, old)
     assert r.exit_code == 0 and "fail->pass" in r.stdout
+    # capacity 0.8 T_Kmax: 60 -> 32 kN*m (T_Kmax 75 -> 40); the table shows it, not only --json
+    flip = d["flips"][0]
+    assert flip["capacity_old"] == pytest.approx(60e3) and flip["capacity_new"] == pytest.approx(32e3)
+    r = run("diff", old, new)
+    assert "60 kN*m -> 32 kN*m" in " ".join(r.stdout.split()), r.stdout
     (tmp_path / "x.json").write_text("{not json")
     r = run("diff", old, tmp_path / "x.json", "--json")
     assert r.exit_code == 2 and "not valid JSON" in json.loads(r.stdout)["error"]

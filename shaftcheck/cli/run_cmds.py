@@ -571,6 +571,14 @@ def _run(
 # diff
 
 
+def _old_new(old: float | None, new: float | None, unit: str) -> str:
+    """'a' when old and new read the same, else 'a -> b' (a capacity that changed must show)."""
+    from shaftcheck.verdict.text import format_quantity
+
+    a, b = format_quantity(old, unit), format_quantity(new, unit)
+    return a if a == b else f"{a} -> {b}"
+
+
 def _fmt_change(x: float | None) -> str:
     return "-" if x is None or not math.isfinite(x) else f"{100 * x:+.2f} %"
 
@@ -617,14 +625,14 @@ def diff_command(
                 format_quantity(f["demand_old"], f["unit"])
                 + " -> "
                 + format_quantity(f["demand_new"], f["unit"]),
-                format_quantity(f["capacity_new"], f["unit"]),
+                _old_new(f["capacity_old"], f["capacity_new"], f["unit"]),
                 f"{format_margin(f['margin_old'])} -> {format_margin(f['margin_new'])}",
                 f["clause"],
             )
         out.print(t)
     if d["changed"]:
-        t = Table(title="changed demands and margins", title_justify="left")
-        for col in ("check", "demand old", "demand new", "change", "margin old", "margin new"):
+        t = Table(title="changed demands, capacities and margins", title_justify="left")
+        for col in ("check", "demand old", "demand new", "change", "capacity", "margin old", "margin new"):
             t.add_column(col, justify="left" if col == "check" else "right")
         for c in d["changed"]:
             t.add_row(
@@ -632,6 +640,7 @@ def diff_command(
                 format_quantity(c["demand_old"], c["unit"]),
                 format_quantity(c["demand_new"], c["unit"]),
                 _fmt_change(c["demand_relative_change"]),
+                _old_new(c["capacity_old"], c["capacity_new"], c["unit"]),
                 format_margin(c["margin_old"]),
                 format_margin(c["margin_new"]),
             )
