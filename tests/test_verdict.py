@@ -443,6 +443,17 @@ def test_junit_failure_message_and_diff_flip(tug):
     assert root.get("failures") == "1" and len(failures) == 1
     msg = failures[0].get("message")
     assert "61 kN*m" in msg and "60 kN*m" in msg and "KR Ch 2 306.5(7)" in msg
+    assert "required demand < capacity: 61 kN*m < 60 kN*m (margin" in msg and "required;" not in msg
+    # a maker's rating says so once, without a rule-set name and the clause repeated
+    from shaftcheck.verdict.text import check_message
+
+    uj1 = next(c for c in worse["checks"] if c["id"] == "UJ1/cardan-peak")
+    m = check_message(uj1)
+    assert m.count("maker's data (not a class rule)") == 1 and "maker maker" not in m, m
+    # the suite's time is the analysis time the document records (scan.seconds), not "0"
+    total = sum(x for row in worse["scan"]["seconds"] for col in row for x in col)
+    assert float(root.get("time")) == pytest.approx(total, abs=5e-4)
+    assert root.find("testsuite").get("time") == root.get("time")
     d = diff_results(good, worse)
     assert (
         d["exit_code"] == 1

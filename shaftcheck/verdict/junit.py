@@ -2,17 +2,28 @@
 
 CI systems read it to show which acceptance criterion failed. A failure carries demand, capacity and the
 clause in its message; failed grid points of the analysis are errors of a test case 'analysis'. The
+suite's time is the analysis time the document records (the scan's grid points, CPU seconds); the
 file is deterministic: same document, same bytes (no time stamps, fixed order).
 """
 
 from __future__ import annotations
 
+import math
 import os
 import xml.etree.ElementTree as ET
 from typing import Any
 
 from shaftcheck.atomic import write_bytes
 from shaftcheck.verdict.text import check_message, format_point
+
+
+def _flat(values: Any) -> list[float]:
+    """Every number of a nested list (scan.seconds is [case][speed][inclination])."""
+    if isinstance(values, int | float) and not isinstance(values, bool):
+        return [float(values)]
+    if isinstance(values, list):
+        return [x for v in values for x in _flat(v)]
+    return []
 
 
 def junit_xml(doc: dict[str, Any]) -> bytes:
@@ -24,6 +35,10 @@ def junit_xml(doc: dict[str, Any]) -> bytes:
     n_fail = sum(1 for c in checks if not c["passed"])
     n_err = len(failures)
     tests = len(checks) + (1 if failures else 0)
+    # the suite's time: the analysis time of the scan's grid points (CPU seconds the document records);
+    # a check itself takes no measurable time
+    seconds = [x for x in _flat(doc.get("scan", {}).get("seconds", [])) if math.isfinite(x) and x >= 0]
+    total = f"{sum(seconds):.3f}"
     name = f"shaftcheck {vessel.get('name', '')} ({vessel.get('rule_set', vessel.get('rules', ''))})".strip()
     root = ET.Element(
         "testsuites",
@@ -32,7 +47,7 @@ def junit_xml(doc: dict[str, Any]) -> bytes:
             "tests": str(tests),
             "failures": str(n_fail),
             "errors": str(n_err),
-            "time": "0",
+            "time": total,
         },
     )
     suite = ET.SubElement(
@@ -44,7 +59,7 @@ def junit_xml(doc: dict[str, Any]) -> bytes:
             "failures": str(n_fail),
             "errors": str(n_err),
             "skipped": "0",
-            "time": "0",
+            "time": total,
         },
     )
     props = ET.SubElement(suite, "properties")
@@ -79,7 +94,7 @@ def junit_xml(doc: dict[str, Any]) -> bytes:
             out.text = text
     if failures:
         case = ET.SubElement(
-            suite, "testcase", {"classname": "analysis", "name": "every grid point completes", "time": "0"}
+            suite, "testcase", {"classname": "analysis", "name": "every grid point completes", "time": total}
         )
         for f in failures:
             err = ET.SubElement(

@@ -41,10 +41,19 @@ def check_message(check: dict[str, Any]) -> str:
     """One line: criterion, demand against capacity, margin, clause, worst grid point."""
     rel = "<" if check.get("strict") else "<="
     verdict = "pass" if check["passed"] else "FAIL"
-    label = "" if check.get("class_rule", True) else " [maker's data, not a class rule]"
     return (
-        f"{verdict}: {check['criterion']}: demand {format_quantity(check['demand'], check['unit'])} "
-        f"{rel} capacity {format_quantity(check['capacity'], check['unit'])} required; "
-        f"margin {format_margin(check['margin'])}; {check['rule_set']} {check['clause']}{label}; "
-        f"worst at {format_point(check.get('worst'))}"
+        f"{verdict}: {check['criterion']}: required demand {rel} capacity: "
+        f"{format_quantity(check['demand'], check['unit'])} {rel} "
+        f"{format_quantity(check['capacity'], check['unit'])} (margin {format_margin(check['margin'])}); "
+        f"{check_source(check)}; worst at {format_point(check.get('worst'))}"
     )
+
+
+def check_source(check: dict[str, Any]) -> str:
+    """Where a check's criterion comes from: 'fsicr-2017 KR Ch 1 606.4', or for a criterion that is
+    not a class rule "maker's data (not a class rule)" with its clause when that says more."""
+    if check.get("class_rule", True):
+        return f"{check['rule_set']} {check['clause']}".strip()
+    clause = str(check.get("clause") or "")
+    more = "" if not clause or "maker's data" in clause else f": {clause}"
+    return f"maker's data (not a class rule){more}"
