@@ -16,7 +16,8 @@ app = typer.Typer(
     help="Propeller-ice transient analysis of ship shaft lines (FSICR 2017 / IACS UR I3 Rev.2), "
     "with Cardan joints, rule checks and a class-submission dossier.",
     no_args_is_help=True,
-    rich_markup_mode="rich",
+    # plain help (no rich markup): flags show no "<bool>" type, "[rpm]" stays text, paragraphs wrap whole
+    rich_markup_mode=None,
     pretty_exceptions_enable=False,
     add_completion=False,
 )
