@@ -2,15 +2,19 @@
 advanced in lockstep), and of the single-lane periodic steady state per step.
 
     python benchmarks/bench_lanes.py [--speed-index 17] [--widths 16,32,64,128,256,368] [--repeat 5]
+                                     [--refresh-every 8,32]
 
 Each width is timed ``--repeat`` times on the same 360 snapshots (the minimum and the median are
 printed: the machine's other load only ever adds time). The envelopes are the same bits at every
-width (tests/test_lanemath.py), so only the time changes.
+width (tests/test_lanemath.py), so only the time changes. ``--refresh-every`` times each width at each
+of the given matrix refresh intervals in turn (alternated, so that a change of the machine's speed
+shows in both) and prints the largest change of the envelopes against the first interval.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
 from pathlib import Path
 
@@ -23,6 +27,7 @@ def main() -> None:
     ap.add_argument("--speed-index", type=int, default=17)
     ap.add_argument("--widths", default="16,32,64,128,256,368")
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--refresh-every", default="", help="matrix refresh intervals to compare, e.g. 8,32")
     args = ap.parse_args()
 
     from shaftcheck.model import build_model
@@ -49,17 +54,31 @@ def main() -> None:
         f"{np.degrees(plan.betas[b]):.0f} deg, 360 phases, dt {st.dt:.4e} s"
     )
     print(f"steady state: {t_steady:.2f} s, {t_steady / steady.steps * 1e6:.2f} us per step (one lane)")
+    intervals = [int(k) for k in args.refresh_every.split(",") if k.strip()] or [st.refresh_every]
     for width in (int(w) for w in args.widths.split(",")):
-        times = []
+        times: dict[int, list[float]] = {k: [] for k in intervals}
+        runs = {}
         for _ in range(args.repeat):
-            t0 = time.perf_counter()
-            batch = ice_batch(sysb, op, st, steady, ice, lanes=width)
-            times.append((time.perf_counter() - t0) / batch.steps.sum() * 1e9)
-        print(
-            f"  {width:4d} lanes: {min(times):6.0f} ns per phase-step (median {np.median(times):.0f}); "
-            f"{batch.batch_iterations / batch.batch_steps:.2f} residual evaluations and "
-            f"{batch.matrices_formed / batch.batch_steps:.3f} matrices per step"
-        )
+            for k in intervals:
+                stk = dataclasses.replace(st, refresh_every=k)
+                t0 = time.perf_counter()
+                runs[k] = ice_batch(sysb, op, stk, steady, ice, lanes=width)
+                times[k].append((time.perf_counter() - t0) / runs[k].steps.sum() * 1e9)
+        ref = runs[intervals[0]]
+        scale = float(np.max(np.maximum(ref.spring_max, -ref.spring_min)))
+        for k in intervals:
+            batch = runs[k]
+            dev = max(
+                float(np.max(np.abs(batch.spring_max - ref.spring_max))),
+                float(np.max(np.abs(batch.spring_min - ref.spring_min))),
+            )
+            label = f", matrix every {k} steps" if len(intervals) > 1 else ""
+            change = f"; envelopes within {dev / scale:.1e} of the peak" if k != intervals[0] else ""
+            print(
+                f"  {width:4d} lanes{label}: {min(times[k]):6.0f} ns per phase-step (median "
+                f"{np.median(times[k]):.0f}); {batch.batch_iterations / batch.batch_steps:.2f} residual "
+                f"evaluations and {batch.matrices_formed / batch.batch_steps:.3f} matrices per step{change}"
+            )
 
 
 if __name__ == "__main__":
