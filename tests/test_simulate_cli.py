@@ -6,6 +6,7 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -74,3 +75,38 @@ def test_bad_quantities_are_exit_2_naming_the_option(
     flat = [x for kv in args.items() for x in kv]
     code, d = simulate(spec_file, *flat)
     assert code == 2 and d["ok"] is False and d["error"].startswith(says), d
+
+
+def test_plot_signs_and_legend_follow_the_dossier(spec_file: Path, tmp_path: Path) -> None:
+    # the dossier's time history draws the ice torque as the load it is (negated) and the prime-mover
+    # torque; the legend sits outside the data (issue: it covered the peak)
+    from shaftcheck.model import build_model
+    from shaftcheck.pipeline import simulate_point
+    from shaftcheck.spec import load_spec
+
+    spec = load_spec(spec_file)
+    tr = simulate_point(spec, build_model(spec), 1, 450.0, 0.0, None)
+    fig = tr.plot()
+    ax = fig.axes[0]
+    lines = {ln.get_label(): ln for ln in ax.get_lines()}
+    assert np.array_equal(lines["ice torque (sign: load)"].get_ydata(), -tr.ice_torque / 1e3)
+    assert np.array_equal(lines["prime-mover torque"].get_ydata(), tr.motor_torque / 1e3)
+    assert float(np.max(tr.ice_torque)) > 0.0  # the solver's ice torque is positive: drawn below zero
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    renderer = canvas.get_renderer()
+    for a in fig.axes:
+        legend = a.get_legend()
+        assert legend is not None
+        assert legend.get_window_extent(renderer).x0 >= a.get_window_extent(renderer).x1  # right of the data
+    code = (
+        CliRunner()
+        .invoke(
+            app,
+            ["simulate", str(spec_file), "--case", "1", "--speed", "450", "--plot", str(tmp_path / "p.png")],
+        )
+        .exit_code
+    )
+    assert code == 0 and (tmp_path / "p.png").read_bytes().startswith(b"\x89PNG")

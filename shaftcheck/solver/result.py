@@ -168,27 +168,34 @@ class TransientResult:
 
     # ---- plots ---------------------------------------------------------------------------------------
     def plot(self):
-        """Torque of every spring, propeller and motor speed, and beta against time (one Figure)."""
+        """Torque of every spring with the ice and prime-mover torques, propeller and prime-mover speed,
+        and beta of the moving joints against time (one Figure).
+
+        The signs are the dossier's (its worst-case time history): spring torques positive in drive,
+        the ice torque drawn as the load it is on the propeller (negated), the prime-mover torque as it
+        drives. Legends sit to the right of the axes, outside the data."""
         from matplotlib.figure import Figure
 
         n_ax = 3 if self.joint_names else 2
-        fig = Figure(figsize=(7.5, 2.4 * n_ax), dpi=110)
-        axes = fig.subplots(n_ax, 1, sharex=True)
+        fig = Figure(figsize=(9.0, 2.3 * n_ax + 0.4), dpi=110, layout="constrained")
+        axes = fig.subplots(n_ax, 1, sharex=True, squeeze=False)[:, 0]
         for i, name in enumerate(self.spring_names):
-            axes[0].plot(self.t, self.spring_torque[:, i] / 1e3, lw=0.9, label=name)
-        axes[0].plot(self.t, self.ice_torque / 1e3, lw=0.8, color="0.5", ls=":", label="ice torque")
+            axes[0].plot(self.t, self.spring_torque[:, i] / 1e3, lw=0.9, color=f"C{i % 10}", label=name)
+        axes[0].plot(
+            self.t, -self.ice_torque / 1e3, lw=0.7, color="0.35", ls="--", label="ice torque (sign: load)"
+        )
+        axes[0].plot(self.t, self.motor_torque / 1e3, lw=0.8, color="0.2", ls=":", label="prime-mover torque")
         axes[0].set_ylabel("torque [kN·m]")
-        axes[0].legend(fontsize=7, ncol=3)
-        axes[1].plot(self.t, self.body_speed_rpm[:, -1], lw=0.9, label=self.body_names[-1])
-        axes[1].plot(self.t, self.body_speed_rpm[:, 0], lw=0.9, label=self.body_names[0])
+        axes[1].plot(self.t, self.body_speed_rpm[:, -1], lw=1.0, color="C0", label=self.body_names[-1])
+        axes[1].plot(self.t, self.body_speed_rpm[:, 0], lw=0.8, color="C3", ls="--", label=self.body_names[0])
         axes[1].set_ylabel("speed [rpm]")
-        axes[1].legend(fontsize=7)
         if self.joint_names:
             for j, name in enumerate(self.joint_names):
-                axes[2].plot(self.t, self.beta_deg[:, j], lw=0.9, label=name)
+                axes[2].plot(self.t, self.beta_deg[:, j], lw=0.9, color=f"C{(j + 4) % 10}", label=name)
             axes[2].set_ylabel("β [deg]")
-            axes[2].legend(fontsize=7)
         axes[-1].set_xlabel("time from the first ice impact [s]")
+        if self.t.size:
+            axes[-1].set_xlim(float(self.t[0]), float(self.t[-1]))
         p = self.point
         fig.suptitle(
             f"case {p.get('case')}, {p.get('speed_rpm', 0):.1f} rpm, φ0 = {p.get('phase_deg', 0):g}°, "
@@ -197,5 +204,7 @@ class TransientResult:
         )
         for ax in axes:
             ax.grid(True, alpha=0.3)
-        fig.tight_layout()
+            ax.legend(
+                fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, frameon=False
+            )
         return fig
