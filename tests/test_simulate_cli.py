@@ -110,3 +110,30 @@ def test_plot_signs_and_legend_follow_the_dossier(spec_file: Path, tmp_path: Pat
         .exit_code
     )
     assert code == 0 and (tmp_path / "p.png").read_bytes().startswith(b"\x89PNG")
+
+
+def test_json_gives_extrema_with_times_means_and_minimum_speeds(spec_file: Path) -> None:
+    from shaftcheck.model import build_model
+    from shaftcheck.pipeline import simulate_point
+    from shaftcheck.spec import load_spec
+
+    code, d = simulate(spec_file, "--speed", "450")
+    assert code == 0, d
+    spec = load_spec(spec_file)
+    tr = simulate_point(spec, build_model(spec), 1, 450.0, 0.0, None)
+    peaks = d["peaks"]
+    for i, name in enumerate(tr.spring_names):
+        s, col = peaks["springs"][name], tr.spring_torque[:, i]
+        # the times are those of the step values' extrema; the envelope (Hermite) is at least as large
+        assert s["time_of_max"] == float(tr.t[np.argmax(col)]) and s["max"] >= col.max()
+        assert s["time_of_min"] == float(tr.t[np.argmin(col)]) and s["min"] <= col.min()
+        # trapezoidal time average, by hand
+        mean = float(np.sum(0.5 * (col[1:] + col[:-1]) * np.diff(tr.t)) / (tr.t[-1] - tr.t[0]))
+        assert s["mean"] == pytest.approx(mean, rel=1e-12) and s["min"] < s["mean"] < s["max"]
+    uj2 = peaks["beta_deg"]["UJ2"]
+    assert uj2["time_of_max"] == float(tr.t[np.argmax(tr.beta_deg[:, 0])])
+    prop, motor = tr.body_speed_rpm[:, -1], tr.body_speed_rpm[:, 0]
+    assert peaks["propeller_speed_min_rpm"] == prop.min() < 450.0
+    assert peaks["propeller_speed_min_time_s"] == float(tr.t[np.argmin(prop)])
+    assert peaks["prime_mover_speed_min_rpm"] == motor.min()
+    assert peaks["prime_mover_torque_max"] == tr.motor_torque.max()

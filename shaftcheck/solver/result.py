@@ -16,6 +16,13 @@ SCHEMA = "shaftcheck.transient/1"
 RPM = 2 * math.pi / 60.0
 
 
+def _time_mean(t: np.ndarray, y: np.ndarray) -> float:
+    """Time average of samples y(t) by the trapezoidal rule (the plain mean for fewer than 2 times)."""
+    if t.size < 2 or t[-1] <= t[0]:
+        return float(np.mean(y)) if y.size else 0.0
+    return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t)) / (t[-1] - t[0]))
+
+
 @dataclass
 class TransientResult:
     """Time histories of one (case, speed, phase, beta0) ice run, time from the first impact [s].
@@ -73,13 +80,16 @@ class TransientResult:
         return float(np.max(np.abs(err)) / max(float(np.max(np.abs(E))), 1.0))
 
     def peaks(self) -> dict[str, Any]:
-        """Peak |torque| and extrema per spring (the envelope, with the extrema between the steps when
-        the run has it; the time of the peak is that of the largest step value), beta excursion,
-        minimum propeller speed."""
+        """Peak |torque| and extrema per spring [N*m] (the envelope, with the extrema between the steps
+        when the run has it; the times [s from the first impact] are those of the largest and smallest
+        step values), the time-averaged torque over the run, beta extremes [deg] with their times, the
+        minimum propeller and prime-mover speeds [rpm] with their times, the largest prime-mover
+        torque [N*m] with its time."""
         out: dict[str, Any] = {"springs": {}}
         envelope = (
             self.spring_max.size == len(self.spring_names) and self.spring_min.size == self.spring_max.size
         )
+        t = self.t
         for i, name in enumerate(self.spring_names):
             col = self.spring_torque[:, i]
             k = int(np.argmax(np.abs(col)))
@@ -87,18 +97,31 @@ class TransientResult:
             lo = float(self.spring_min[i]) if envelope else float(col.min())
             out["springs"][name] = {
                 "peak_abs": max(hi, -lo),
-                "time_of_peak": float(self.t[k]),
+                "time_of_peak": float(t[k]),
                 "max": hi,
+                "time_of_max": float(t[int(np.argmax(col))]),
                 "min": lo,
+                "time_of_min": float(t[int(np.argmin(col))]),
                 "amplitude": 0.5 * (hi - lo),
+                "mean": _time_mean(t, col),
             }
         out["beta_deg"] = {
-            n: {"max": float(self.beta_deg[:, j].max()), "min": float(self.beta_deg[:, j].min())}
+            n: {
+                "max": float(self.beta_deg[:, j].max()),
+                "time_of_max": float(t[int(np.argmax(self.beta_deg[:, j]))]),
+                "min": float(self.beta_deg[:, j].min()),
+                "time_of_min": float(t[int(np.argmin(self.beta_deg[:, j]))]),
+            }
             for j, n in enumerate(self.joint_names)
         }
-        out["propeller_speed_min_rpm"] = (
-            float(self.body_speed_rpm[:, -1].min()) if self.body_speed_rpm.size else 0.0
-        )
+        speeds = self.body_speed_rpm
+        out["propeller_speed_min_rpm"] = float(speeds[:, -1].min()) if speeds.size else 0.0
+        out["propeller_speed_min_time_s"] = float(t[int(np.argmin(speeds[:, -1]))]) if speeds.size else 0.0
+        out["prime_mover_speed_min_rpm"] = float(speeds[:, 0].min()) if speeds.size else 0.0
+        out["prime_mover_speed_min_time_s"] = float(t[int(np.argmin(speeds[:, 0]))]) if speeds.size else 0.0
+        if self.motor_torque.size:
+            out["prime_mover_torque_max"] = float(self.motor_torque.max())
+            out["prime_mover_torque_max_time_s"] = float(t[int(np.argmax(self.motor_torque))])
         out["stalled"] = self.stalled
         out["energy_balance_error"] = self.energy_balance_error
         return out
