@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import copy
 import json
+import shutil
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -275,3 +276,27 @@ def test_run_without_pango_keeps_the_verdict_exit_code_and_the_html(tmp_path, no
     assert summary["exit_code"] == 1 and "libpango-1.0-0" in summary["dossier_note"]
     assert str(out / "report.html") in summary["written"]
     assert not any(w.endswith("report.pdf") for w in summary["written"])
+
+
+def test_outputs_an_earlier_run_left_are_removed_and_named(compliant, tmp_path):
+    # an earlier run wrote junit.xml, report.pdf and report.html into the folder; a run with --format json
+    # must not leave them beside its new results.json (a CI job would read the old verdict)
+    _, src = compliant
+    out = tmp_path / "out"
+    shutil.copytree(src, out)
+    (out / "report.pdf").write_bytes(b"%PDF-1.7 old")
+    (out / "report.html").write_text("<html>old</html>", encoding="utf-8")
+    (out / "notes.txt").write_text("mine", encoding="utf-8")  # not an output: untouched
+    spec = spec_file(tmp_path)
+    r = run("run", spec, "--out", out, "--executor", "serial", "--format", "json", "--json")
+    assert r.exit_code == 0, r.output
+    summary = json.loads(r.stdout)
+    removed = sorted(Path(p).name for p in summary["removed_stale"])
+    assert removed == ["junit.xml", "report.html", "report.pdf"]
+    left = sorted(p.name for p in out.iterdir() if not p.name.startswith("."))
+    assert left == ["notes.txt", "results.json"]
+    # the human output says so
+    shutil.copy(src / "junit.xml", out / "junit.xml")
+    r = run("run", spec, "--out", out, "--executor", "serial", "--format", "json")
+    assert r.exit_code == 0 and "removed" in r.output and "junit.xml" in r.output
+    assert not (out / "junit.xml").exists()

@@ -18,7 +18,7 @@ import shlex
 import shutil
 import sys
 import tempfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any, NoReturn
 
@@ -44,6 +44,10 @@ from shaftcheck.errors import ShaftcheckError
 FORMATS = ("pdf", "html", "json", "junit")
 TABLE_WIDTH = 160  # characters, when stdout is not a terminal (logs, CI)
 EXECUTORS = ("serial", "processes", "dask")
+
+
+# the files a run writes into --out beside results.json (which every run writes)
+OUTPUT_SET = ("junit.xml", "report.pdf", "report.html")
 
 
 def _parse_formats(text: str, as_json: bool) -> list[str]:
@@ -352,7 +356,15 @@ def _write_outputs(
                 names.insert(-1, Path(w).name)
             else:  # a renderer that wrote outside the directory it was given
                 kept_elsewhere.append(w)
+        # files of the output set that this run does not write (another --format, no PDF without
+        # Pango) but an earlier run left: they belong to another input and would be read with the new
+        # results.json, so they go, and the run says so
+        stale = [n for n in OUTPUT_SET if n not in names and (out / n).is_file()]
         with deferred_sigint():  # the set goes into place whole
+            for name in stale:
+                target = out / name
+                target.unlink()
+                state.removed.append(str(target))
             for name in names:
                 target = out / name
                 os.replace(staging / name, target)
@@ -374,6 +386,7 @@ class _RunState:
     out: Path
     cache: Path | None
     stage: str = SETUP
+    removed: list[str] = field(default_factory=list)  # stale outputs of an earlier run, removed
 
 
 def _interrupted(state: _RunState, as_json: bool) -> NoReturn:
@@ -548,7 +561,8 @@ def _run(
     v = doc["verdict"]
     code = int(v["exit_code"])
     if as_json:
-        print_json(_json_summary(doc, file, out, written, {"dossier_note": dossier_note}))
+        extra = {"dossier_note": dossier_note, "removed_stale": state.removed}
+        print_json(_json_summary(doc, file, out, written, extra))
         raise typer.Exit(code)
     sout = _out_console()
     if not quiet or code:
@@ -562,6 +576,12 @@ def _run(
         console.print(f"note: {dossier_note}", markup=False, highlight=False)
     for w in written:
         say(f"wrote {w}")
+    for r in state.removed:
+        console.print(
+            f"removed {r}: left by an earlier run, not written by this one (--format)",
+            markup=False,
+            highlight=False,
+        )
     style = {0: "bold green", 1: "bold red", 3: "bold red"}.get(code, "bold")
     sout.print(f"[{style}]{v['status'].upper()}[/] (exit {code}): {v['summary']}", highlight=False)
     raise typer.Exit(code)
