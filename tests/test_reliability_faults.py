@@ -706,6 +706,68 @@ def test_cli_disk_full_at_any_output_file_leaves_the_whole_previous_set(
     assert files_of(out) == before
 
 
+def test_cli_rename_failing_half_way_through_the_set_names_what_was_replaced(
+    cli_spec, previous_out, tmp_path, monkeypatch
+) -> None:
+    # the set is renamed into place junit.xml, report.html, results.json (last): a rename failing at the
+    # second leaves junit.xml new and the rest the previous run's, results.json (the record) among them,
+    # and the error says exactly that
+    import os
+
+    import shaftcheck.report as report
+
+    monkeypatch.setattr(report, "render", small_render, raising=False)
+    out = copy_of(previous_out, tmp_path)
+    before = files_of(out)
+    real_replace = os.replace
+    into_out: list[str] = []
+
+    def replace(src: Any, dst: Any, *args: Any, **kwargs: Any) -> None:
+        s, d = Path(os.fsdecode(src)), Path(os.fsdecode(dst))
+        if d.parent == out and s.parent.name.startswith(".shaftcheck-run-"):
+            into_out.append(d.name)
+            if len(into_out) == 2:
+                raise OSError(5, "Input/output error", str(d))
+        real_replace(src, dst, *args, **kwargs)
+
+    monkeypatch.setattr(os, "replace", replace)
+    res = _invoke(["run", str(cli_spec), "--out", str(out), *CLI_ARGS, "--quiet", "--json"])
+    assert res.exit_code == Exit.ANALYSIS_FAILED, res.output
+    error = json.loads(res.stdout)["error"]
+    assert into_out == ["junit.xml", "report.html"]
+    assert error.startswith(f"cannot write {str(out / 'report.html')!r}: Input/output error"), error
+    replaced = f"junit.xml already replaced by this run's, the other files in {str(out)!r} are the previous"
+    assert replaced in error
+    after = files_of(out)
+    assert after["results.json"] == before["results.json"] and after["report.html"] == before["report.html"]
+    assert after["junit.xml"] is not None and sorted(after) == sorted(before)  # no staging left
+
+
+def test_cli_removes_the_staging_a_killed_run_left(cli_spec, previous_out, tmp_path, monkeypatch) -> None:
+    # a SIGKILL while the outputs were staged leaves .shaftcheck-run-<pid>-*.part; the next run removes
+    # it when that process is gone, and leaves a live run's alone
+    import os
+    import subprocess
+
+    import shaftcheck.report as report
+
+    monkeypatch.setattr(report, "render", small_render, raising=False)
+    out = copy_of(previous_out, tmp_path)
+    gone = subprocess.Popen(["true"])
+    gone.wait()  # a pid that no longer runs
+    dead = out / f".shaftcheck-run-{gone.pid}-abcd1234.part"
+    dead.mkdir()
+    (dead / "results.json").write_text("{half", encoding="utf-8")
+    live = out / f".shaftcheck-run-{os.getppid()}-efgh5678.part"  # our parent runs
+    live.mkdir()
+    old = out / ".shaftcheck-run-ijkl9012.part"  # an older shaftcheck's name, untouched for 2 h
+    old.mkdir()
+    os.utime(old, (os.path.getmtime(old) - 7200, os.path.getmtime(old) - 7200))
+    res = _invoke(["run", str(cli_spec), "--out", str(out), *CLI_ARGS, "--quiet", "--json"])
+    assert res.exit_code == 0, res.output
+    assert not dead.exists() and not old.exists() and live.is_dir()
+
+
 def _interrupt(*_args: Any, **_kwargs: Any) -> Any:
     raise KeyboardInterrupt
 

@@ -18,6 +18,7 @@ import shlex
 import shutil
 import sys
 import tempfile
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any, NoReturn
@@ -48,6 +49,8 @@ EXECUTORS = ("serial", "processes", "dask")
 
 # the files a run writes into --out beside results.json (which every run writes)
 OUTPUT_SET = ("junit.xml", "report.pdf", "report.html")
+# the staging directory of a run's outputs inside --out: .shaftcheck-run-<pid>-XXXXXXXX.part
+STAGING_PREFIX = ".shaftcheck-run-"
 
 
 def _parse_formats(text: str, as_json: bool) -> list[str]:
@@ -320,6 +323,40 @@ def _final_name(filename: Any, staging: Path, out: Path) -> Path | None:
     return out / name
 
 
+def _remove_stale_staging(out: Path) -> list[Path]:
+    """Remove the staging directories that a run killed while it wrote its outputs (SIGKILL, power
+    loss) left in ``out``: ``.shaftcheck-run-<pid>-*.part`` whose process no longer exists, and one of
+    an older shaftcheck (no pid in the name) untouched for an hour. A live run's staging is kept."""
+    removed = []
+    for path in out.glob(f"{STAGING_PREFIX}*.part"):
+        if not path.is_dir() or path.is_symlink():
+            continue
+        head = path.name[len(STAGING_PREFIX) :].split("-", 1)[0]
+        if head.isdigit():
+            stale = not _process_alive(int(head))
+        else:
+            try:
+                stale = time.time() - path.stat().st_mtime > 3600.0
+            except OSError:
+                continue
+        if stale:
+            shutil.rmtree(path, ignore_errors=True)
+            removed.append(path)
+    return removed
+
+
+def _process_alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # it exists (another user's process)
+        return True
+    return True
+
+
 def _write_outputs(
     doc: dict[str, Any], state: _RunState, fmts: list[str], as_json: bool
 ) -> tuple[list[str], str | None]:
@@ -335,8 +372,9 @@ def _write_outputs(
 
     out, cache = state.out, state.cache
 
+    _remove_stale_staging(out)
     try:
-        staging = Path(tempfile.mkdtemp(prefix=".shaftcheck-run-", suffix=".part", dir=out))
+        staging = Path(tempfile.mkdtemp(prefix=f"{STAGING_PREFIX}{os.getpid()}-", suffix=".part", dir=out))
     except OSError as exc:
         _output_failed(out, exc, out, cache, [], as_json)
     replaced: list[str] = []
