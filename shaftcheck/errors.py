@@ -24,12 +24,23 @@ class Issue:
     path: str
     message: str
     severity: str = "error"
+    element: str = ""  # name of the line element the path is in ('' when none or not named)
+
+    def where(self) -> str:
+        """The path as a reader finds the place: ``line[0] (motor).inertia.J`` for ``line.0.inertia.J``
+        of an element named 'motor'; the dotted path otherwise, ``<document>`` for the whole file."""
+        if not self.path:
+            return "<document>"
+        parts = self.path.split(".")
+        if len(parts) >= 2 and parts[0] == "line" and parts[1].isdigit():
+            head = f"line[{parts[1]}]" + (f" ({self.element})" if self.element else "")
+            return ".".join([head, *parts[2:]])
+        return self.path
 
     def format(self) -> str:
-        """``FILE:LINE:COL: path: message`` (warnings are prefixed with 'warning: ')."""
+        """``FILE:LINE:COL: where: message`` (warnings are prefixed with 'warning: '; see :meth:`where`)."""
         prefix = "warning: " if self.severity == "warning" else ""
-        where = self.path or "<document>"
-        return f"{self.file}:{self.line}:{self.col}: {prefix}{where}: {self.message}"
+        return f"{self.file}:{self.line}:{self.col}: {prefix}{self.where()}: {self.message}"
 
     def to_dict(self) -> dict[str, object]:
         return {
@@ -39,6 +50,7 @@ class Issue:
             "path": self.path,
             "message": self.message,
             "severity": self.severity,
+            "element": self.element or None,
         }
 
 

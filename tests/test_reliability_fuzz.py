@@ -353,7 +353,7 @@ def _check_issue(issue: Issue, lines: list[int], filename: str = FILENAME) -> No
     assert not issue.message.startswith(INTERNAL), issue.message
     text = issue.format()
     assert text.startswith(f"{filename}:{issue.line}:{issue.col}: "), text
-    assert (issue.path or "<document>") in text, text
+    assert f": {issue.where()}: " in text, text  # the path, with the element's name in line[i] (name)
 
 
 def _finite_numbers(node: Any) -> bool:

@@ -43,7 +43,7 @@ def test_validate_invalid_file_exit_2_prints_every_error(tmp_path: Path) -> None
     lines = r.stdout.splitlines()
     assert lines[0].startswith(f"{bad}:7:3: propeller.diamter: unknown key")
     assert lines[1].startswith(f"{bad}:17:16: prime_mover.rated_speed: expected a rotational speed")
-    assert lines[2].startswith(f"{bad}:23:31: line.0.inertia.J: must be greater than 0")
+    assert lines[2].startswith(f"{bad}:23:31: line[0] (motor).inertia.J: must be greater than 0")
     assert lines[3] == f"{bad}: invalid (3 errors, 0 warnings)"
 
 
@@ -51,7 +51,7 @@ def test_validate_warnings_do_not_fail(tmp_path: Path) -> None:
     warned = write(tmp_path, "w.yaml", WARNED)
     r = runner.invoke(app, ["validate", str(warned)])
     assert r.exit_code == 0, r.output
-    assert f"{warned}:28:13: warning: line.3.cardan.beta:" in r.stdout
+    assert f"{warned}:28:13: warning: line[3] (UJ1).cardan.beta:" in r.stdout
     assert f"{warned}: valid (1 warning)" in r.stdout
 
 

@@ -326,7 +326,23 @@ def test_bad_input_is_reported_at_its_field_and_line(
     assert any(words in e.message for e in hits), [e.message for e in hits]
     text = hits[0].format()
     assert text.startswith(f"vessel.yaml:{line}:")
-    assert f": {path or '<document>'}: " in text
+    assert f": {hits[0].where()}: " in text
+    if path.startswith("line."):  # the element is named beside its index: line[3] (propeller shaft).d
+        index = path.split(".")[1]
+        assert hits[0].where().startswith(f"line[{index}]"), hits[0].where()
+
+
+def test_messages_name_the_line_element_beside_its_index() -> None:
+    # 'line.0.inertia.J' alone sends the reader counting list items; the name says which element it is
+    issue = Issue("v.yaml", 3, 5, "line.0.inertia.J", "must be > 0", element="motor")
+    assert issue.where() == "line[0] (motor).inertia.J"
+    assert issue.format() == "v.yaml:3:5: line[0] (motor).inertia.J: must be > 0"
+    assert issue.to_dict()["path"] == "line.0.inertia.J" and issue.to_dict()["element"] == "motor"
+    assert Issue("v.yaml", 1, 1, "vessel.name", "x").where() == "vessel.name"
+    assert Issue("v.yaml", 1, 1, "line.2", "x").where() == "line[2]"  # no name given
+    # through the loader: the names come from the file
+    (e,) = [x for x in errors_of(mutate("J: 40 kg*m^2", "J: -40 kg*m^2")) if x.path == "line.0.inertia.J"]
+    assert e.element == "motor" and ": line[0] (motor).inertia.J: " in e.format()
 
 
 def test_table_has_at_least_thirty_cases() -> None:
@@ -512,7 +528,7 @@ def test_stiffness_ratio_warning() -> None:
     assert spec is not None
     # it is reported against both neighbours (ratios 6.7e6 to the coupling, 3.8e6 to the propeller shaft)
     assert [(i.path, i.line, i.severity) for i in issues] == [("line.3.coupling", 26, "warning")] * 2
-    assert "line.1 " in issues[0].message and "line.6 " in issues[1].message
+    assert "neighbour line[1] (" in issues[0].message and "neighbour line[6] (" in issues[1].message
 
 
 def test_geared_line_without_any_spring_is_an_error() -> None:

@@ -122,6 +122,13 @@ def spring_stiffnesses(spec: Spec) -> list[tuple[int, str, float]]:
     return out
 
 
+def _element(spec: Spec, i: int) -> str:
+    """``line[3] (propeller shaft)``: an element as a message names it."""
+    item = spec.line[i]
+    name = getattr(item.element, "name", None)
+    return f"line[{i}] ({name})" if name else f"line[{i}]"
+
+
 def stiffness_ratios(spec: Spec) -> list[tuple[Loc, str]]:
     """Neighbouring springs (consecutive in the line) whose stiffnesses differ by more than 1e6.
 
@@ -137,7 +144,8 @@ def stiffness_ratios(spec: Spec) -> list[tuple[Loc, str]]:
             out.append(
                 (
                     ("line", stiff, kind),
-                    f"this spring is {ratio:.3g} times stiffer than its neighbour line.{soft} (more than "
+                    f"this spring is {ratio:.3g} times stiffer than its neighbour {_element(spec, soft)} "
+                    "(more than "
                     "1e6): "
                     "it is practically rigid and forces a very small time step; consider merging its end "
                     "inertias",

@@ -17,6 +17,7 @@ the input; :func:`validate_file` / :func:`validate_text` return the issues inste
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import hashlib
 import os
@@ -187,12 +188,39 @@ def _validate(text: str, filename: str) -> tuple[Spec | None, list[Issue]]:
     except ValidationError as exc:
         issues.extend(_errors_to_issues(exc, root, filename, read.bad_paths))
     if issues and any(i.severity == "error" for i in issues):
-        return None, _dedupe(issues)
+        return None, _with_elements(_dedupe(issues), data)
     assert spec is not None
     for loc, message in checks.spec_warnings(spec):
         path, mark = _locate(root, loc)
         issues.append(Issue(filename, mark.line, mark.col, path, message, "warning"))
-    return spec, _dedupe(issues)
+    return spec, _with_elements(_dedupe(issues), data)
+
+
+def line_element_names(data: object) -> dict[int, str]:
+    """The names of the line elements of a parsed document, by index (the elements that have one)."""
+    out: dict[int, str] = {}
+    items = data.get("line") if isinstance(data, dict) else None
+    if not isinstance(items, list):
+        return out
+    for i, item in enumerate(items):
+        if isinstance(item, dict) and len(item) == 1:
+            (body,) = item.values()
+            name = body.get("name") if isinstance(body, dict) else None
+            if isinstance(name, str) and name.strip():
+                out[i] = name.strip()[:60]
+    return out
+
+
+def _with_elements(issues: list[Issue], data: object) -> list[Issue]:
+    """Each issue whose path is in ``line.<i>`` with the name of that element (Issue.where)."""
+    names = line_element_names(data)
+    out = []
+    for i in issues:
+        parts = i.path.split(".")
+        if len(parts) >= 2 and parts[0] == "line" and parts[1].isdigit() and int(parts[1]) in names:
+            i = dataclasses.replace(i, element=names[int(parts[1])])
+        out.append(i)
+    return out
 
 
 def _dedupe(issues: list[Issue]) -> list[Issue]:

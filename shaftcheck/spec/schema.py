@@ -837,7 +837,7 @@ class Spec(StrictModel):
                 problems.append(
                     (
                         ("line", i, item.kind, "name"),
-                        f"line element name {name!r} is already used by line.{first[name]}; names must "
+                        f"line element name {name!r} is already used by line[{first[name]}]; names must "
                         "be unique",
                     )
                 )
