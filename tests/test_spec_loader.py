@@ -629,3 +629,23 @@ def test_spec_error_carries_errors_and_warnings() -> None:
     assert [i.path for i in info.value.issues] == ["propeller.blades"]
     # a field error stops the Spec-level checks, so no warning is computed for this file
     assert info.value.warnings == []
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "path", "words"),
+    [
+        # 'd: 130' meant as mm is read as 130 m: refused, with the unit to write
+        ("d: 150 mm", "d: 130", "line.4.shaft.d", "write the unit ('130 mm')"),
+        ("d: 150 mm", "d: 3.5 m", "line.4.shaft.d", "not a ship shaft (more than 3 m)"),
+        ("length: 1.5 m", "length: 0.5 mm", "line.4.shaft.length", "1 mm to 200 m long"),
+        ("length: 1.5 m", "length: 1500", "line.4.shaft.length", "not plausible"),
+        ("diameter: 1.2 m", "diameter: 4200", "propeller.diameter", "write the unit ('4200 mm')"),
+    ],
+)
+def test_implausible_dimensions_are_errors_at_their_field(old: str, new: str, path: str, words: str) -> None:
+    text = mutate(old, new)
+    errors = errors_of(text)
+    hits = [e for e in errors if e.path == path]
+    assert hits and any(words in e.message for e in hits), [e.format() for e in errors]
+    line = next(i for i, ln in enumerate(text.splitlines(), 1) if new in ln)
+    assert hits[0].line == line and hits[0].col == text.splitlines()[line - 1].index(new.split(": ")[1]) + 1

@@ -173,6 +173,14 @@ class BladeRoot(StrictModel):
         return self
 
 
+# plausible shaft geometry: outside it the number is almost certainly in the wrong unit (a bare number
+# is read in m); the largest propulsion shafts are below 1.5 m in diameter
+SHAFT_DIAMETER_MAX = 3.0  # m
+SHAFT_LENGTH_MIN = 1e-3  # m
+SHAFT_LENGTH_MAX = 200.0  # m
+PROPELLER_DIAMETER_MAX = 20.0  # m; the largest ship propellers are about 11 m
+
+
 class Propeller(StrictModel):
     diameter: Length = Field(gt=0, description="propeller diameter D [m]")
     hub_diameter: Length = Field(gt=0, description="hub diameter d at the propeller plane [m]")
@@ -206,6 +214,15 @@ class Propeller(StrictModel):
     @model_validator(mode="after")
     def _hub_smaller(self) -> Propeller:
         problems: list[tuple[Loc, str]] = []
+        if self.diameter > PROPELLER_DIAMETER_MAX:
+            problems.append(
+                (
+                    ("diameter",),
+                    f"a propeller diameter of {self.diameter:g} m is not plausible (more than "
+                    f"{PROPELLER_DIAMETER_MAX:g} m); a number without a unit is read in m: for millimetres "
+                    f"write the unit ('{self.diameter:g} mm')",
+                )
+            )
         if self.hub_diameter >= self.diameter:
             problems.append(
                 (
@@ -398,6 +415,25 @@ class ShaftElement(StrictModel):
             problems.append((("d_i",), f"d_i ({self.d_i:g} m) must be smaller than d ({self.d:g} m)"))
         if self.d is None and self.d_i > 0:
             problems.append((("d",), "a bore d_i needs the outer diameter d"))
+        # plausibility: a number without a unit is read in m, so 'd: 130' meant as mm is a 130 m shaft
+        if self.d is not None and self.d > SHAFT_DIAMETER_MAX:
+            problems.append(
+                (
+                    ("d",),
+                    f"an outer diameter of {self.d:g} m is not a ship shaft (more than "
+                    f"{SHAFT_DIAMETER_MAX:g} m); "
+                    f"a number without a unit is read in m: for millimetres write the unit ('{self.d:g} mm')",
+                )
+            )
+        if self.length is not None and not (SHAFT_LENGTH_MIN <= self.length <= SHAFT_LENGTH_MAX):
+            problems.append(
+                (
+                    ("length",),
+                    f"a shaft length of {self.length:g} m is not plausible (a section is "
+                    f"{SHAFT_LENGTH_MIN * 1e3:g} mm to {SHAFT_LENGTH_MAX:g} m long); a number without a unit "
+                    "is read in m: write the unit ('1.2 m', '450 mm')",
+                )
+            )
         if not problems and self.k is None:
             k = self.stiffness()
             if not (math.isfinite(k) and k > 0):
