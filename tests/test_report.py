@@ -851,3 +851,46 @@ def test_pdf_embeds_an_rgb_png_as_it_is_with_the_same_pixels():
     interlaced = png[:28] + b"\x01" + png[29:]  # IHDR's interlace method byte (Pillow writes no Adam7)
     assert png_image_stream(interlaced) is None
     assert png_image_stream(b"GIF89a") is None and png_image_stream(png[:40]) is None
+
+
+def test_verdict_and_solver_wording_reads_as_sentences(doc, html):
+    text = _text(html)
+    worst = doc["verdict"]["worst"]
+    named = next(c for c in doc["checks"] if c["id"] == worst["id"])
+    # the highest utilisation is named by component and criterion, not by the internal check id
+    assert f"Highest utilisation: {named['component']}, {named['criterion']}," in text
+    assert f"Highest utilisation: {worst['id']}" not in text
+    # no failure breakdown when nothing failed ("(0 class-rule, 0 maker's-data)")
+    if doc["verdict"]["failed"] == 0:
+        assert "class-rule," not in text and "0 against a class rule" not in text
+    # the no-resonance estimate: a reason, not "not allowed: the rule does not allow the estimate here"
+    assert "does not allow the estimate" not in text
+    # history agreement: bit for bit said as such, not "by at most 0 (relative)"
+    assert "by at most 0 (relative)" not in text
+    rel = doc["post"]["convergence"]["history_vs_scan_max_relative"]
+    if rel == 0.0:
+        assert "the recomputed worst-case peaks are the scanned ones, bit for bit" in text
+
+
+def test_no_page_holds_only_the_tail_of_a_table(rendered):
+    # a table split so that its last row(s) alone fill a new page (the next section starts on a page of
+    # its own) leaves a page with a few lines and nothing else: every page but the last draws a figure or
+    # holds more than a few lines of text
+    from pypdf import PdfReader
+
+    reader = PdfReader(str(rendered["pdf"]))
+    thin = []
+    for k, page in enumerate(reader.pages[:-1]):
+        xobjects = page["/Resources"].get("/XObject", {})
+        images = {n for n in xobjects if xobjects[n].get_object()["/Subtype"] == "/Image"}
+        content = page.get_contents().get_data().decode("latin-1")
+        if any(n in images for n in re.findall(r"(/\w+)\s+Do\b", content)):
+            continue
+        body = [
+            ln
+            for ln in (page.extract_text() or "").splitlines()
+            if ln.strip() and "revision A" not in ln and not ln.startswith("page ")
+        ]
+        if len(" ".join(body)) < 400:
+            thin.append((k + 1, body[:3]))
+    assert not thin, thin

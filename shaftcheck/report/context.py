@@ -24,7 +24,9 @@ from shaftcheck.report.fmt import deg, fixed, knm, num, pct, sci
 from shaftcheck.report.svg import prefix_ids
 
 RPM = 60.0 / (2.0 * math.pi)  # rad/s -> rpm
-SHORT_TABLE_ROWS = 8
+# a table of up to 20 rows is kept whole on one page (moved to the next when it does not fit): a longer
+# split left a page holding only its last row before the next section's page
+SHORT_TABLE_ROWS = 20
 BAND_LABELS_DEFAULT = ("0–150 Hz", "150–500 Hz", "> 500 Hz")
 RULE_TITLES = {
     "fsicr-2017": "Finnish-Swedish Ice Class Rules 2017 (FSICR 2017, TRAFI/494131/03.04.01.00/2016)",
@@ -474,7 +476,12 @@ class DossierBuilder:
             else None
         )
         notices = list(self.verdict.get("notices", []) or [])
-        self.section("verdict", None, table=table, notices=notices, verdict=self.verdict)
+        worst = self.verdict.get("worst") or {}
+        named = next((c for c in self.checks if c.get("id") == worst.get("id")), None)
+        worst_label = f"{named.get('component', '')}, {named.get('criterion', '')}" if named else None
+        self.section(
+            "verdict", None, table=table, notices=notices, verdict=self.verdict, worst_label=worst_label
+        )
 
     # ---- model ------------------------------------------------------------------------------------
     def model_section(self) -> None:
@@ -1387,8 +1394,7 @@ class DossierBuilder:
                 ],
                 [
                     "histories against the scan",
-                    "the recomputed worst-case peaks differ from the scanned ones by at most "
-                    f"{sci(conv.get('history_vs_scan_max_relative'))} (relative)",
+                    _history_agreement(conv.get("history_vs_scan_max_relative")),
                 ],
             ]
         t_set = self.n.table("Solver settings and run statistics.", ["item", "value"], rows, cls="kv")
@@ -1542,6 +1548,15 @@ class DossierBuilder:
             lines=len(str(text).splitlines()),
             warnings=list(inp.get("warnings", []) or []),
         )
+
+
+def _history_agreement(rel: Any) -> str:
+    """How the recomputed worst-case peaks compare with the scanned ones, in words."""
+    if rel is None:
+        return "not compared (no worst-case histories in the results document)"
+    if float(rel) == 0.0:
+        return "the recomputed worst-case peaks are the scanned ones, bit for bit"
+    return f"the recomputed worst-case peaks differ from the scanned ones by at most {sci(rel)} (relative)"
 
 
 def build_context(

@@ -395,11 +395,10 @@ def shortcut_summary(
         "q_max": q_max,
         "components": rows,
         "note": (
-            "the rule allows the estimate: no first blade order resonance in the operating range or the "
-            "window"
+            "no first blade order resonance lies in the operating range or the window"
             if allowed
-            else "the rule does not allow the estimate here (a first blade order resonance lies in the "
-            "operating range or the window): the time-domain Q_peak governs; Q_r is shown for comparison"
+            else "a first blade order resonance lies in the operating range or the window, so the "
+            "time-domain Q_peak governs; Q_r is shown for comparison"
         ),
     }
 
