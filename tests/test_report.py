@@ -894,3 +894,20 @@ def test_no_page_holds_only_the_tail_of_a_table(rendered):
         if len(" ".join(body)) < 400:
             thin.append((k + 1, body[:3]))
     assert not thin, thin
+
+
+def test_a_resonance_seen_at_several_inclinations_prints_its_frequency_range():
+    # the main example's Z = 4 crossing with mode 1: 33.8149 Hz at 8 deg, 33.8155 at 5 and 3 deg; printed
+    # as "33.81" in one section and "33.82" in another it looked like two numbers for one mode
+    from shaftcheck.report.context import _dedupe_crossings
+
+    z4 = {"order": "Z = 4", "mode": "1"}
+    rows = [
+        {**z4, "speed_rpm": 507.2239, "frequency_hz": 33.814926684, "beta0_deg": 8.0},
+        {**z4, "speed_rpm": 507.2330, "frequency_hz": 33.815532173, "beta0_deg": 5.0},
+        {**z4, "speed_rpm": 507.2344, "frequency_hz": 33.815626651, "beta0_deg": 3.0},
+        {"speed_rpm": 169.1, "order": "3Z = 12", "mode": "1", "frequency_hz": 33.8155, "beta0_deg": 5.0},
+    ]
+    out = _dedupe_crossings(rows)
+    assert [r["frequency_text"] for r in out] == ["33.81–33.82", "33.82"]
+    assert out[0]["beta0_deg"] == 8.0 and len(out) == 2

@@ -292,18 +292,24 @@ SECTION_TITLE = dict(SECTIONS)
 
 
 def _dedupe_crossings(rows: Sequence[Mapping[str, Any]]) -> list[Mapping[str, Any]]:
-    """Resonance records once per (order, mode, speed to 0.1 rpm): the inclinations repeat them."""
-    seen: set[tuple[Any, Any, float]] = set()
-    out = []
+    """Resonance records once per (order, mode, speed to 0.1 rpm): the inclinations repeat them. Each
+    record kept gets ``frequency_text``: its frequency [Hz] as printed, or the range over the records
+    merged into it when they print differently (33.8149 Hz at 8 deg and 33.8155 Hz at 5 deg are
+    "33.81–33.82", not 33.81 here and 33.82 on another page)."""
+    merged: dict[tuple[Any, Any, float], list[Mapping[str, Any]]] = {}
     for r in rows:
         key = (
             r.get("order") or r.get("order_label"),
             r.get("mode"),
             round(float(r.get("speed_rpm", r.get("rpm", 0))), 1),
         )
-        if key not in seen:
-            seen.add(key)
-            out.append(r)
+        merged.setdefault(key, []).append(r)
+    out = []
+    for group in merged.values():
+        freqs = [float(g["frequency_hz"]) for g in group if g.get("frequency_hz") is not None]
+        texts = sorted({num(f) for f in freqs}, key=float)
+        text = texts[0] if len(texts) == 1 else f"{num(min(freqs))}–{num(max(freqs))}" if texts else "–"
+        out.append({**group[0], "frequency_text": text})
     return out
 
 
