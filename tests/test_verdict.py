@@ -223,6 +223,20 @@ def test_undersized_propeller_shaft_fails_baltic():
     assert ev.verdict["failed_class_rule"] >= 1
 
 
+def test_fsicr_fatigue_card_states_where_its_fatigue_strength_comes_from():
+    # FSICR 2017 gives the 1.5 factor but no fatigue strength: the UR I3 Rev.2 estimate is used, and the
+    # criterion says so with its value (hand arithmetic: propeller shaft yield 650 MPa of the example,
+    # (0.436*650 + 77)/sqrt(3) = 208.08 MPa; capacity 208.08/1.5 = 138.72 MPa)
+    d = example("polar_tug.yaml")
+    spec, line, plan = model_of(d)
+    checks = by_id(evaluate(spec, line, plan, synthetic_scan(plan, line, TUG_PEAKS)))
+    c = checks["propeller shaft/fsicr-fatigue"]
+    tau_f = (0.436 * 650 + 77) / math.sqrt(3)
+    assert c["capacity"] == pytest.approx(tau_f / 1.5 * 1e6, rel=1e-12)
+    assert f"tau_fatigue = {tau_f:.4g} MPa" in c["formula"]
+    assert "UR I3 Rev.2" in c["formula"] and "FSICR 2017 gives no fatigue method" in c["formula"]
+
+
 def test_polar_shaft_required_diameter_pass_and_fail():
     d = example("pc5_ducted.yaml")
     peaks = {

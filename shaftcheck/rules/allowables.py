@@ -579,7 +579,12 @@ def check_shaft_fsicr_yield(
 
 
 def check_shaft_fsicr_fatigue(
-    q_amax: float, d: float, bore: float, tau_fatigue: float, rules: RuleSet | str | None = None
+    q_amax: float,
+    d: float,
+    bore: float,
+    tau_fatigue: float,
+    rules: RuleSet | str | None = None,
+    tau_fatigue_source: str | None = None,
 ) -> CheckResult:
     """FSICR 2017 fatigue safety factor 1.5 applied to a shaft section (stresses, Pa).
 
@@ -589,7 +594,9 @@ def check_shaft_fsicr_fatigue(
 
     ``tau_fatigue`` is the permissible fatigue shear stress amplitude of the section for the number of
     ice cycles (the caller's material data; :func:`fatigue_shear_strength_ur_i3` gives the UR I3
-    estimate for polished specimens). Status 'DERIVED' (method is our reading).
+    estimate for polished specimens). Status 'DERIVED' (method is our reading). ``tau_fatigue_source``
+    says where tau_fatigue comes from; it is printed with the criterion (a check card must state the
+    source of its allowable).
 
     References
     ----------
@@ -605,7 +612,8 @@ def check_shaft_fsicr_fatigue(
         tau,
         cap,
         "Pa",
-        f"tau(Q_Amax) <= tau_fatigue/{s:g}",
+        f"tau(Q_Amax) <= tau_fatigue/{s:g}"
+        + (f"; tau_fatigue = {cap * s / MPA:.4g} MPa: {tau_fatigue_source}" if tau_fatigue_source else ""),
         rv.clause,
         rs.name,
         "DERIVED",

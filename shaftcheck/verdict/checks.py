@@ -161,7 +161,12 @@ def shaft_ice_checks(
         return [("ur-i3-torsion", plain, "peak")] + [("ur-i3-torsion-notched", r, "peak") for r in notched]
     y = al.check_shaft_fsicr_yield(q_peak, part.d, part.d_i, part.yield_strength, rules)
     tau_f = al.fatigue_shear_strength_ur_i3(part.yield_strength, ur_i3)
-    f = al.check_shaft_fsicr_fatigue(q_amax, part.d, part.d_i, tau_f, rules)
+    source = (
+        "(0.436 sigma_0.2 + 77 MPa)/sqrt(3), the fatigue strength of polished specimens of UR I3 Rev.2 "
+        f"({ur_i3.value('shaft_fatigue_strength', 'a').clause}), used because FSICR 2017 gives no fatigue "
+        "method; no size, surface or notch reduction"
+    )
+    f = al.check_shaft_fsicr_fatigue(q_amax, part.d, part.d_i, tau_f, rules, tau_fatigue_source=source)
     return [("fsicr-yield", y, "peak"), ("fsicr-fatigue", f, "amplitude")]
 
 
