@@ -675,7 +675,7 @@ def simulate_point(
 
     Uses exactly the scan's procedure (steady state, snapshot at the phase, ice sequence, tail), so
     its peaks equal the scan envelope at the same grid point."""
-    from shaftcheck.scan.unit import unit_history
+    from shaftcheck.scan.unit import unit_history_and_steady_state
     from shaftcheck.solver.result import TransientResult
     from shaftcheck.solver.run import energy_terms
 
@@ -690,7 +690,9 @@ def simulate_point(
         beta, design = 0.0, None
     p = single_point_plan(plan, line, case, rpm, beta, phase_deg, spec, design)
     inputs = scan_inputs(line, p)
-    h = unit_history(inputs.system, inputs.coord_ratios, p, (0, 0, 0), phase_deg, inputs.ice[(0, 0)])
+    h, steady = unit_history_and_steady_state(
+        inputs.system, inputs.coord_ratios, p, (0, 0, 0), phase_deg, inputs.ice[(0, 0)]
+    )
     sysa = inputs.system.with_betas(np.array(p.beta_values(0, nj), dtype=float))
     n = h.t.size
     kin, pot, pdiss, pin = (np.zeros(n) for _ in range(4))
@@ -741,4 +743,6 @@ def simulate_point(
         settings={**st, "dt": p.dt[0][0]},
         spring_max=h.spring_max,
         spring_min=h.spring_min,
+        steady_max=np.asarray(steady.vib_max, dtype=float),
+        steady_min=np.asarray(steady.vib_min, dtype=float),
     )

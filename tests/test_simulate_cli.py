@@ -137,3 +137,27 @@ def test_json_gives_extrema_with_times_means_and_minimum_speeds(spec_file: Path)
     assert peaks["propeller_speed_min_time_s"] == float(tr.t[np.argmin(prop)])
     assert peaks["prime_mover_speed_min_rpm"] == motor.min()
     assert peaks["prime_mover_torque_max"] == tr.motor_torque.max()
+
+
+def test_json_gives_the_steady_state_envelope_before_the_ice(spec_file: Path) -> None:
+    from shaftcheck.model import build_model
+    from shaftcheck.pipeline import simulate_point
+    from shaftcheck.spec import load_spec
+
+    code, d = simulate(spec_file, "--speed", "450")
+    assert code == 0, d
+    spec = load_spec(spec_file)
+    tr = simulate_point(spec, build_model(spec), 1, 450.0, 0.0, None)
+    steady = d["peaks"]["steady_state"]
+    scale = max(abs(s["max"]) for s in steady.values())
+    for i, name in enumerate(tr.spring_names):
+        s = steady[name]
+        assert s["min"] <= s["max"] and s["amplitude"] == pytest.approx(0.5 * (s["max"] - s["min"]))
+        # the ice sequence starts from that periodic state: its first torque lies in the envelope
+        t0 = float(tr.spring_torque[0, i])
+        assert s["min"] - 1e-6 * scale <= t0 <= s["max"] + 1e-6 * scale, (name, t0, s)
+        # and the ice raises the peak above the steady state's
+        assert d["peaks"]["springs"][name]["peak_abs"] > max(abs(s["max"]), abs(s["min"]))
+    # saved and loaded with the result
+    again = type(tr).from_dict(tr.to_dict())
+    assert np.array_equal(again.steady_max, tr.steady_max) and again.steady_max.size == len(tr.spring_names)

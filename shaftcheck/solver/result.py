@@ -33,6 +33,8 @@ class TransientResult:
     ``spring_max`` / ``spring_min`` [N*m]: the run's envelope per spring as the scan defines it (with the
     extrema between the steps from the step's cubic Hermite interpolant), so that the peaks equal the
     scan's at the same grid point; the rows of ``spring_torque`` are the values at the steps.
+    ``steady_max`` / ``steady_min`` [N*m]: the spring torques' envelope over the last revolution of the
+    periodic steady state before the ice (empty when not known).
     """
 
     point: dict[str, Any]
@@ -55,6 +57,8 @@ class TransientResult:
     settings: dict[str, Any] = field(default_factory=dict)
     spring_max: np.ndarray = field(default_factory=lambda: np.zeros(0))
     spring_min: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    steady_max: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    steady_min: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     ARRAYS = (
         "t",
@@ -70,7 +74,7 @@ class TransientResult:
         "dissipated",
         "work_in",
     )
-    ENVELOPES = ("spring_max", "spring_min")
+    ENVELOPES = ("spring_max", "spring_min", "steady_max", "steady_min")
 
     @property
     def energy_balance_error(self) -> float:
@@ -122,6 +126,15 @@ class TransientResult:
         if self.motor_torque.size:
             out["prime_mover_torque_max"] = float(self.motor_torque.max())
             out["prime_mover_torque_max_time_s"] = float(t[int(np.argmax(self.motor_torque))])
+        if self.steady_max.size == len(self.spring_names) and self.steady_min.size == self.steady_max.size:
+            out["steady_state"] = {
+                name: {
+                    "max": float(self.steady_max[i]),
+                    "min": float(self.steady_min[i]),
+                    "amplitude": 0.5 * float(self.steady_max[i] - self.steady_min[i]),
+                }
+                for i, name in enumerate(self.spring_names)
+            }
         out["stalled"] = self.stalled
         out["energy_balance_error"] = self.energy_balance_error
         return out
