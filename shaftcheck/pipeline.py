@@ -179,7 +179,14 @@ def speed_grid(
             "(FSICR 2017 605.6(4))"
         )
     # only (near-)coincident speeds are merged: every speed of the spec's range is kept
-    merged = merge_speeds(pts, tol_rpm=min(0.05 * step / RPM, 0.5))
+    tol = min(0.05 * step / RPM, 0.5)
+    merged = merge_speeds(pts, tol_rpm=tol)
+    # a range that reaches 105 % of MCR has that speed marked (the sweeps draw it), at its own value
+    at105 = 1.05 * mcr / RPM
+    merged = [
+        (r, "105%", "105 % MCR") if k == "range" and abs(r - at105) <= tol else (r, k, lab)
+        for r, k, lab in merged
+    ]
     return merged, notes
 
 

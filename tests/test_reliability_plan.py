@@ -104,3 +104,16 @@ def test_cli_run_refuses_the_near_rigid_line_with_exit_2_before_any_work(tmp_pat
     doc = json.loads(res.stdout)
     assert doc["ok"] is False and doc["exit_code"] == 2 and "practically rigid" in doc["error"]
     assert not (out / "results.json").exists()
+
+
+def test_a_range_up_to_105_percent_of_mcr_has_that_speed_marked():
+    # the main example scans 300 rpm to 105 % of MCR (750 rpm): its last speed, 787.5 rpm, is the
+    # 105 % MCR mark the speed sweeps draw; it is relabelled, not added (49 speeds as before)
+    from shaftcheck.pipeline import speed_grid
+
+    spec = load_spec(examples_dir() / "polar_tug.yaml")
+    grid, _ = speed_grid(spec, build_model(spec))
+    assert len(grid) == 49
+    marked = [(r, lab) for r, k, lab in grid if k == "105%"]
+    assert len(marked) == 1 and marked[0][0] == pytest.approx(1.05 * 750.0, rel=1e-12)
+    assert marked[0][1] == "105 % MCR" and grid[-1][1] == "105%"
