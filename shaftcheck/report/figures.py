@@ -348,16 +348,20 @@ def _speed_marks(ax: Any, rpm: Sequence[float], kinds: Sequence[str], labels: Se
             continue
         seen.add(k)
         ax.axvline(float(r), color="0.55", ls=":", lw=0.8)
+        # at the top of the axes, above the curves and on a white ground (at the bottom the curves of
+        # the low speeds ran through it)
         ax.text(
             float(r),
-            0.03,
+            0.97,
             f"{lab} ",
             transform=ax.get_xaxis_transform(),
             rotation=90,
             ha="right",
-            va="bottom",
+            va="top",
             fontsize=6,
-            color="0.35",
+            color="0.3",
+            zorder=6,
+            bbox={"facecolor": "white", "edgecolor": "none", "alpha": 0.85, "pad": 0.6},
         )
 
 
