@@ -911,3 +911,18 @@ def test_a_resonance_seen_at_several_inclinations_prints_its_frequency_range():
     out = _dedupe_crossings(rows)
     assert [r["frequency_text"] for r in out] == ["33.81–33.82", "33.82"]
     assert out[0]["beta0_deg"] == 8.0 and len(out) == 2
+
+
+def test_model_notes_print_units_as_the_rest_of_the_dossier(doc, html):
+    # the model's notes are written in ASCII for the terminal ('kg*m^2', 'omega_ref', '90 deg'); the
+    # dossier prints them as its tables do
+    from shaftcheck.report.fmt import typeset
+
+    assert typeset("3.75 kg*m^2, 2 N*m*s/rad, c = eta k / omega_ref, psi = 90 deg; 10 degrees") == (
+        "3.75 kg·m², 2 N·m·s/rad, c = eta k / ω_ref, ψ = 90°; 10 degrees"
+    )
+    notes = doc["model"]["notes"]
+    assert any("kg*m^2" in n for n in notes)  # the example's entrained-water note
+    block = html[html.index("Modelling notes") :]
+    block = block[: block.index("</ul>")]
+    assert "kg*m^2" not in block and "omega_ref" not in block and "kg·m²" in block

@@ -7,6 +7,7 @@ printed the same way everywhere and no float round-off (3.0000000000000004) reac
 from __future__ import annotations
 
 import math
+import re
 from typing import Any
 
 
@@ -90,4 +91,42 @@ def sci(value: Any, sig: int = 2) -> str:
     return f"{x:.{max(sig - 1, 0)}e}".replace("e-0", "e-").replace("e+0", "e")
 
 
-FILTERS = {"num": num, "fixed": fixed, "knm": knm, "deg": deg, "rpm": rpm, "pct": pct, "sci": sci}
+# ASCII spellings in the model's notes (written for the terminal) and how the dossier prints them,
+# longest first so that 'kg*m^2' is replaced before 'm^2'
+_TYPESET = (
+    ("N*m*s/rad", "N·m·s/rad"),
+    ("N*m/rad", "N·m/rad"),
+    ("kg*m^2", "kg·m²"),
+    ("kN*m", "kN·m"),
+    ("MN*m", "MN·m"),
+    ("N*m", "N·m"),
+    ("m^2", "m²"),
+    ("m^3", "m³"),
+    ("omega_ref", "ω_ref"),
+)
+# words and number-unit pairs (regular expressions): 'psi' alone, '90 deg'
+_TYPESET_RE = ((re.compile(r"\bpsi\b"), "ψ"), (re.compile(r"(\d) deg\b"), r"\1°"))
+
+
+def typeset(text: Any) -> str:
+    """A note written in ASCII for the terminal, with the units and symbols as the dossier prints them
+    elsewhere: ``kg*m^2`` -> ``kg·m²``, ``N*m`` -> ``N·m``, ``omega_ref`` -> ``ω_ref``,
+    ``90 deg`` -> ``90°``."""
+    out = str(text)
+    for ascii_form, printed in _TYPESET:
+        out = out.replace(ascii_form, printed)
+    for pattern, printed in _TYPESET_RE:
+        out = pattern.sub(printed, out)
+    return out
+
+
+FILTERS = {
+    "num": num,
+    "fixed": fixed,
+    "knm": knm,
+    "deg": deg,
+    "rpm": rpm,
+    "pct": pct,
+    "sci": sci,
+    "typeset": typeset,
+}
