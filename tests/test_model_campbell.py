@@ -137,3 +137,24 @@ def test_campbell_json_roundtrip_and_plot():
     assert "[1/min]" in ax.get_xlabel() and "[Hz]" in ax.get_ylabel()
     assert ax.get_xlim() == pytest.approx((0.0, 900.0))
     FigureCanvasAgg(fig).draw()
+
+
+def test_mode_labels_sit_clear_of_their_crossing_markers():
+    # the main example's tilt mode (8 Hz) has four crossings below 250 rpm; its label at the left end of
+    # the line covered them. Each mode's label now sits in the widest stretch of its line without markers.
+    from shaftcheck.model import build_model
+    from shaftcheck.model.assemble import operating_speed_range
+    from shaftcheck.resources import examples_dir
+    from shaftcheck.spec import load_spec
+
+    spec = load_spec(examples_dir() / "polar_tug.yaml")
+    line = build_model(spec)
+    op = operating_speed_range(spec, line)
+    top = max(op[1], line.propeller.rated_speed, line.propeller.bollard_speed or 0.0)
+    res = campbell(line, (0.0, 1.25 * top), operating_range=op)
+    ax = res.plot().axes[0]
+    lo, hi = ax.get_xlim()
+    labels = {t.get_text(): t.xy[0] for t in ax.texts if "mode" in t.get_text() and "Hz" in t.get_text()}
+    tilt = next(x for text, x in labels.items() if text.startswith("tilt mode"))
+    marks = [c.rpm for c in res.crossings if c.mode_kind == "tilt"]
+    assert len(marks) >= 3 and all(abs(tilt - m) > 0.1 * (hi - lo) for m in marks), (tilt, marks)

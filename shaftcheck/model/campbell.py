@@ -25,6 +25,7 @@ they are still tabulated against speed so that a speed-dependent model fits the 
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
@@ -291,12 +292,22 @@ class CampbellResult:
                 continue
             tilt = self.mode_kinds[m] == "tilt"
             ax.plot(rpm, f, color="0.45" if tilt else "k", lw=1.0 if tilt else 1.2, ls="--" if tilt else "-")
+            # the label goes into the widest stretch of the line that no crossing marker sits on (at the
+            # left end it covered the low-speed crossings of the tilt mode)
+            marks = sorted(
+                c.rpm
+                for c in self.crossings
+                if c.mode_kind == self.mode_kinds[m] and c.mode == self.mode_numbers[m] and lo < c.rpm < hi
+            )
+            edges = [lo, *marks, hi]
+            a, b = max(itertools.pairwise(edges), key=lambda ab: ab[1] - ab[0])
+            k = int(np.argmin(np.abs(rpm - 0.5 * (a + b))))
             ax.annotate(
                 f"{'tilt mode' if tilt else 'mode'} {self.mode_numbers[m]}: {f[0]:.4g} Hz",
-                (rpm[0], f[0]),
-                xytext=(4, 3),
+                (rpm[k], f[k]),
+                xytext=(0, 3),
                 textcoords="offset points",
-                ha="left",
+                ha="center",
                 fontsize=7,
                 color="0.3" if tilt else "k",
             )
