@@ -4,6 +4,7 @@ batches: a phase's numbers do not depend on the batch width or on its neighbours
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -73,3 +74,22 @@ def test_a_phase_gets_the_same_bits_at_every_batch_width():
             "newton_iterations",
         ):
             assert np.array_equal(getattr(runs[0], f), getattr(other, f), equal_nan=True), f
+
+
+def test_the_kernel_cache_key_covers_every_compiled_module():
+    # the compiled-kernel cache is keyed by the content of KERNEL_MODULES only (shaftcheck/solver/
+    # __init__.py): every solver module that numba compiles from, and every solver module such a module
+    # imports (its constants are compiled in), must be in it, or a change would reuse stale kernels
+    import re
+
+    import shaftcheck.solver as solver
+
+    root = Path(solver.__file__).parent
+    kernels = set(solver.KERNEL_MODULES)
+    compiled = {p.stem for p in root.glob("*.py") if "njit(" in p.read_text(encoding="utf-8")}
+    assert compiled <= kernels, compiled - kernels
+    for name in kernels:
+        text = (root / f"{name}.py").read_text(encoding="utf-8")
+        imported = set(re.findall(r"^from shaftcheck\.solver\.(\w+) import", text, flags=re.M))
+        assert imported <= kernels, (name, imported - kernels)
+        assert "from shaftcheck." not in text.replace("from shaftcheck.solver.", ""), name

@@ -19,8 +19,8 @@ output yoke, normal to the cross):
     w3 = c theta_dot / sqrt(D)
 
 Every function is written with numpy ufuncs only and calls no other function of this module, so it
-works on scalars and arrays from Python and
-is compiled unchanged by numba for the solver kernel.
+works on scalars and arrays from Python (the solver's compiled kernel has its own lane-wise form of the
+same relations in shaftcheck/solver/residual.py).
 
 References: ../docs/theory.md §1 (derivations); the transmission law tan(theta_out) = tan(theta)/cos(beta)
 is the standard Hooke's-joint relation (e.g. Seherr-Thoss, Schmelz, Aucktor, *Universal Joints and

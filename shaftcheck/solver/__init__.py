@@ -11,10 +11,13 @@ Importing this package configures numba once, before any kernel is compiled (doc
 * **Where compiled code is cached.** The kernels are compiled on first use and cached in a per-user
   directory, ``$SHAFTCHECK_CACHE_DIR`` or ``$XDG_CACHE_HOME/shaftcheck/numba`` (default
   ``~/.cache/shaftcheck/numba``), never inside the installed package (which may be read-only). The
-  cache is keyed by a hash of the content of all the solver's source files, instead of each file's
-  path and modification time: a new virtual environment with the same solver reuses it, and a change
-  to any kernel file (which numba's own scheme would miss when a kernel calls into another file)
-  compiles everything again. Numba itself keys each entry by its version and the processor. The
+  cache is keyed by a hash of the content of the kernel modules (``KERNEL_MODULES``: every file
+  numba compiles from, and ``records.py`` whose constants are compiled in), instead of each file's
+  path and modification time: a new virtual environment with the same kernels reuses it, a change to
+  any kernel file (which numba's own scheme would miss when a kernel calls into another file)
+  compiles everything again, and a change to the Python around them (``run.py``, ``result.py``, ...)
+  does not (tests/test_lanemath.py checks that the list is closed under the kernels' imports). Numba
+  itself keys each entry by its version and the processor. The
   kernels of the eight most recently used solver versions are kept; older ones are removed. When
   that directory cannot be created or written, numba's own rules apply (next to the source if
   writable, else its user-wide cache).
@@ -71,6 +74,10 @@ def _configure_vector_width() -> None:
         os.environ["NUMBA_CPU_FEATURES"] = features + ",-prefer-256-bit"
 
 
+# the modules numba compiles kernels from, and the records module whose constants they compile in
+KERNEL_MODULES = ("lanemath", "linalg", "march", "newton", "records", "residual")
+
+
 def _install_cache_locator() -> None:
     """Register a numba cache locator for shaftcheck's own modules (module docstring)."""
     try:
@@ -80,7 +87,8 @@ def _install_cache_locator() -> None:
     solver_dir = Path(__file__).resolve().parent
     try:
         digest = hashlib.sha256()
-        for source in sorted(solver_dir.glob("*.py")):
+        for name in sorted(KERNEL_MODULES):
+            source = solver_dir / f"{name}.py"
             digest.update(source.name.encode())
             digest.update(source.read_bytes())
         stamp = digest.hexdigest()[:20]
