@@ -488,3 +488,26 @@ def test_plain_refuses_non_finite_numbers():
     with pytest.raises(ValueError, match=r"scan\.x\[1\]"):
         plain({"scan": {"x": [1.0, float("nan")]}})
     assert plain({"a": (np.float64(1.5), np.int64(2), np.bool_(True))}) == {"a": [1.5, 2, True]}
+
+
+def test_coupling_fatigue_ratings_not_given_are_said_not_skipped(tug):
+    # UR I3 Rev.2 306.5(7) checks a coupling's fatigue against the maker's T_Kmax1, T_KV and delta_T_Kmax;
+    # the main example gives none of them: the verdict says so, and the peak check's card no longer lists
+    # N_ice and Z (which only the fatigue checks use)
+    spec, line, plan = tug
+    ev = evaluate(spec, line, plan, synthetic_scan(plan, line, TUG_PEAKS))
+    msgs = [n["message"] for n in ev.verdict["notices"] if n["kind"] == "unchecked"]
+    assert (
+        "coupling 'elastic coupling': no T_Kmax1, T_KV, delta_T_Kmax given, the fatigue checks against "
+        "them (KR Ch 2 306.5(7)) are not made"
+    ) in msgs
+    peak = by_id(ev)["elastic coupling/coupling-peak"]
+    assert "n_ice" not in peak["details"] and "blades" not in peak["details"]
+    # with T_KV given, only the two others are named, and N_ice and Z are on the cards
+    d = example("polar_tug.yaml")
+    item(d, "elastic coupling")["T_KV"] = "20 kN*m"
+    spec2, line2, plan2 = model_of(d)
+    ev2 = evaluate(spec2, line2, plan2, synthetic_scan(plan2, line2, TUG_PEAKS))
+    msgs2 = [n["message"] for n in ev2.verdict["notices"] if n["kind"] == "unchecked"]
+    assert any("no T_Kmax1, delta_T_Kmax given, the fatigue checks" in m for m in msgs2), msgs2
+    assert "n_ice" in by_id(ev2)["elastic coupling/coupling-fatigue-T_KV"]["details"]

@@ -634,13 +634,27 @@ def evaluate(
                             component=part.name,
                         )
                     )
-                add(
-                    coupling_checks(part, peak[0], amp[0], blades, n_ice, ur_i3),
-                    i,
-                    part,
-                    baltic_note,
-                    {"n_ice": n_ice, "blades": blades, "T_Kmax": part.T_Kmax, "T_KN": part.T_KN},
-                )
+                missing = [k for k in ("T_Kmax1", "T_KV", "delta_T_Kmax") if getattr(part, k) is None]
+                if missing:
+                    # the fatigue checks of UR I3 Rev.2 306.5(7) need the maker's ratings; without one its
+                    # check is not made, and that is said, not skipped silently
+                    notices.append(
+                        notice(
+                            "unchecked",
+                            "warning",
+                            f"coupling {part.name!r}: no {', '.join(missing)} given, the fatigue "
+                            f"check{'s' if len(missing) > 1 else ''} against "
+                            f"{'them' if len(missing) > 1 else 'it'} (KR Ch 2 306.5(7)) "
+                            f"{'are' if len(missing) > 1 else 'is'} not made",
+                            component=part.name,
+                        )
+                    )
+                fatigue_made = len(missing) < 3
+                details = {"T_Kmax": part.T_Kmax, "T_KN": part.T_KN}
+                if fatigue_made:  # N_ice and Z enter the fatigue checks only
+                    details = {"n_ice": n_ice, "blades": blades, **details}
+                checks_of_part = coupling_checks(part, peak[0], amp[0], blades, n_ice, ur_i3)
+                add(checks_of_part, i, part, baltic_note, details)
             elif part.kind == "clutch":
                 if part.static_friction_torque is None:
                     notices.append(
