@@ -70,7 +70,7 @@ _FIGURE_SOURCES = (
     "model/modes.py",
     "model/campbell.py",
 )
-_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 # relative drawing cost of the figure functions (measured on the main example), to hand the longest
 # figures out first so that no worker is left with a long one at the end
 _COST = {"band_amplitude_figure": 4.0, "modes_figure": 2.0, "speed_sweep_figure": 1.6}
@@ -223,7 +223,7 @@ class FigureDrawer:
         value: str | bytes | None = None
         if hashlib.sha256(data).hexdigest().encode() == digest:
             if fmt == "png":
-                value = data if data.startswith(_PNG_SIGNATURE) else None
+                value = data if data.startswith(PNG_SIGNATURE) else None
             else:
                 text = data.decode("utf-8", errors="replace")
                 value = text if text.startswith("<svg") and text.endswith("</svg>") else None

@@ -38,7 +38,7 @@ import jinja2
 
 from shaftcheck.atomic import write_bytes, write_text
 from shaftcheck.report.context import build_context
-from shaftcheck.report.draw import FigureDrawer
+from shaftcheck.report.draw import PNG_SIGNATURE, FigureDrawer
 from shaftcheck.report.fmt import FILTERS, num
 from shaftcheck.resources import templates_dir
 
@@ -264,18 +264,15 @@ def _no_cyclic_gc() -> Iterator[None]:
             gc.enable()
 
 
-_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
-
-
 def png_image_stream(png: bytes) -> bytes | None:
     """The image data of an 8-bit RGB, non-interlaced PNG as a PDF image stream takes it, else None.
 
     A PDF image with ``/FlateDecode`` and ``/DecodeParms << /Predictor 15 /Colors 3 /Columns w >>``
     holds exactly the concatenated IDAT chunks of such a PNG (zlib data of rows with PNG filter
     bytes; PDF 32000-1:2008, 7.4.4.4), so the PNG need not be decoded and encoded again."""
-    if not png.startswith(_PNG_SIGNATURE):
+    if not png.startswith(PNG_SIGNATURE):
         return None
-    pos, idat = len(_PNG_SIGNATURE), []
+    pos, idat = len(PNG_SIGNATURE), []
     while pos + 8 <= len(png):
         length = int.from_bytes(png[pos : pos + 4], "big")
         kind = png[pos + 4 : pos + 8]

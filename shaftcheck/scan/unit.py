@@ -281,19 +281,6 @@ def run_unit(
     return run_units_group(sysa, coord_ratios, plan, [unit], [ice])[0]
 
 
-def unit_history(
-    sysa: SystemArrays,
-    coord_ratios: np.ndarray,
-    plan: ScanPlan,
-    unit: tuple[int, int, int],
-    phase_deg: float,
-    ice: IceInput,
-    record_every: int = 1,
-):
-    """Recompute the full time history of one phase of one unit (for plots and `simulate`)."""
-    return unit_history_and_steady_state(sysa, coord_ratios, plan, unit, phase_deg, ice, record_every)[0]
-
-
 def unit_history_and_steady_state(
     sysa: SystemArrays,
     coord_ratios: np.ndarray,
@@ -303,8 +290,9 @@ def unit_history_and_steady_state(
     ice: IceInput,
     record_every: int = 1,
 ):
-    """:func:`unit_history` and the steady state the ice sequence started from (its spring-torque
-    envelope over the last revolution before the ice: ``vib_max``, ``vib_min``)."""
+    """The full time history of one phase of one unit (for plots and `simulate`), and the steady state
+    the ice sequence started from (its spring-torque envelope over the last revolution before the ice:
+    ``vib_max``, ``vib_min``)."""
     c, s, b = unit
     sysb, op, st, steady = unit_steady_state(sysa, coord_ratios, plan, c, s, b, np.radians([phase_deg]))
     h = ice_history(sysb, op, st, steady, 0, ice, record_every=record_every, where=where(plan, c, s, b))
