@@ -1,6 +1,6 @@
-"""Benchmark (c), DESIGN §8: serial against processes against a Dask LocalCluster on the same scan
-(the main example on a reduced grid), with the check that the three give bit-identical arrays, and the
-scaling efficiency T_serial / (2 T_parallel) on two workers (worker start-up included).
+"""Benchmark (c), docs/performance.md "Executors": serial against processes against a Dask LocalCluster
+on the same scan (the main example on a reduced grid), with the check that the three give bit-identical
+arrays, and the scaling efficiency T_serial / (2 T_parallel) on two workers (worker start-up included).
 
     python benchmarks/bench_executors.py [--speeds 4] [--phases 60]
 """

@@ -1,6 +1,6 @@
-"""Benchmark (a), DESIGN §8: the full default scan of the main example (all cases x full speed range x 360
-phases x 3 inclinations, dynamic beta): wall time, peak RSS, number of points, phase-steps per second and
-the cost per phase-step and core (target: <= 150 ns).
+"""Benchmark (a), docs/performance.md targets 1-2: the full default scan of the main example (all cases
+x full speed range x 360 phases x 3 inclinations, dynamic beta): wall time, peak RSS, number of points,
+phase-steps per second and the cost per phase-step and core (target: <= 150 ns).
 
     python benchmarks/bench_full_scan.py [--executor processes] [--workers N] [--fraction F]
 

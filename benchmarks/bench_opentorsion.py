@@ -1,5 +1,6 @@
-"""Benchmark (b), DESIGN §8: the 360-phase scan of one point against 360 openTorsion ``dsim`` runs on the
-same linear (beta = 0) model and time step, with the speed ratio and the peak-torque agreement.
+"""Benchmark (b), docs/performance.md target 3: the 360-phase scan of one point against 360 openTorsion
+``dsim`` runs on the same linear (beta = 0) model and time step, with the speed ratio and the peak-torque
+agreement.
 
 The model is the main example with both Cardan joints at beta = 0 (then exactly the linear chain, V7),
 spinning at a constant speed with no prime-mover or propeller torque (openTorsion's dsim is a linear

@@ -4,16 +4,17 @@
 # drives a fixed-pitch propeller through a highly flexible coupling and a single-stage reduction gear
 # (ratio 3.7, propeller MCR speed 202.7 rpm). No Cardan joint. Illustrative design data, chosen as stated:
 #
-#   * Propeller: D 3.8 m, hub 1.1 m, P0.7 3.0 m, Z = 4, EAR 0.55. FSICR 2017 605.6(1) (rules.md §1.2):
+#   * Propeller: D 3.8 m, hub 1.1 m, P0.7 3.0 m, Z = 4, EAR 0.55. FSICR 2017 605.6(1) (docs/rules.md):
 #     H_ice = 1.75 m (IA Super), D_limit = 1.8 * H_ice = 3.15 m < D, so the large-D branch applies with
 #     n = 0.85 * n_n = 2.87 rev/s (FP propeller driven by a diesel engine, bollard speed not otherwise known):
 #       Q_max = 20.7 * (1 - 1.1/3.8) * (3.0/3.8)^0.16 * (2.87*3.8)^0.17 * 3.8^1.9 * 1.75^1.1 = 497 kN*m.
 #     The bollard speed below is that same 0.85 * n_n = 172 rpm. J = 3900 kg*m^2 (ice-strengthened FP
-#     propeller of about 6.5 t) plus 25 % entrained water (theory.md §5.3 rule of thumb).
+#     propeller of about 6.5 t) plus 25 % entrained water (a common rule of thumb).
 #     Free-running torque at MCR: 3000 kW * 0.985 (gear efficiency) / 21.23 rad/s = 139 kN*m.
 #   * Engine: cranks, running gear and flywheel lumped into one inertia of 308 kg*m^2 (the few-mass model the
-#     societies accept for the ice transient, rules.md §1.5). Maximum torque curve: turbocharger-limited at
-#     low speed, 38.2 kN*m (= 3000 kW / 78.54 rad/s) from 650 rpm, power-limited above 750 rpm.
+#     societies accept for the ice transient; FSICR 2017 605.6(4) allows the normal lumped-mass model).
+#     Maximum torque curve: turbocharger-limited at low speed, 38.2 kN*m (= 3000 kW / 78.54 rad/s) from
+#     650 rpm, power-limited above 750 rpm.
 #     Standard steady-state excitation (FSICR 2017 605.6(4) allows standard harmonics): an in-line
 #     8-cylinder 4-stroke engine fires 4 times per revolution, and with a rigid crankshaft only the major
 #     orders (multiples of 8/2 = 4) add up over the cylinders; orders 4 and 8 are kept. Amplitudes 60 % and

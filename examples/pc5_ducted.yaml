@@ -8,12 +8,12 @@
 # propeller, the large-diameter Q_max branch, global modal damping and a line without a blade-order
 # resonance in the operating range. Illustrative design data, chosen as stated:
 #
-#   * Propeller: D 4.0 m, hub 1.2 m, P0.7 3.2 m, Z = 4, in a nozzle. UR I3 Rev.2 305.6 (rules.md §1.2):
+#   * Propeller: D 4.0 m, hub 1.2 m, P0.7 3.2 m, Z = 4, in a nozzle. UR I3 Rev.2 305.6 (docs/rules.md):
 #     PC5 H_ice = 2.0 m, D_limit = 1.8 * H_ice = 3.6 m <= D, so the large-D branch applies with
 #     k_ducted = 10.4 (PC1-PC5) and n = the MCR bollard speed 141 rpm = 2.35 rev/s (given below):
 #       Q_max = 1.9 * 10.4 * (1 - 1.2/4.0) * 2.0^1.1 * (3.2/4.0)^0.16 * (2.35*4.0)^0.17 * 4.0^1.9 = 583.3 kN*m
 #     (with n = n_n = 2.5 rev/s, the rule's default for an electric FP drive, it is 589.4 kN*m, the worked
-#     number E3 of rules.md §5). J = 5200 kg*m^2 plus 25 % entrained water.
+#     number E3 of docs/rules.md, Verification). J = 5200 kg*m^2 plus 25 % entrained water.
 #   * Motor: rated torque 3.6 MW / 15.71 rad/s = 229.2 kN*m, overload 1.2 x rated = 275 kN*m up to 150 rpm,
 #     then 4.32 MW / omega. Rotor J = 4500 kg*m^2. Drive speed loop: PI, 1 Hz bandwidth, damping ratio 0.7
 #     on the total inertia 11703 kg*m^2: kp = 2*0.7*(2*pi*1 Hz)*11703 = 1.03e5 N*m*s/rad,

@@ -5,17 +5,17 @@
 # arrangement, both joints at 5 deg, intermediate-shaft yokes in phase). The submerged body is resiliently
 # mounted, so the driven shaft tilts about the second joint under the ice bending moment: that joint's
 # inclination is a degree of freedom (inclination: dynamic). This is the arrangement of the reference paper
-# on variable-inclination shafting (docs: DESIGN.md section 1; the paper's own parameters are not published,
-# so every number below is ours, chosen as stated).
+# on variable-inclination shafting (the paper's own parameters are not published, so every number below
+# is ours, chosen as stated).
 #
 # Where the numbers come from (illustrative design data, not a real ship):
 #   * Propeller: D 1.2 m, hub 0.36 m, P0.7 1.1 m, Z = 4, fixed pitch, open. Ice torque by FSICR 2017 Ch. 6
-#     605.6(1) (rules.md §1.2), small-D branch since D <= D_limit = 1.8 * H_ice = 2.7 m (IA: H_ice = 1.5 m),
+#     605.6(1) (docs/rules.md), small-D branch since D <= D_limit = 1.8 * H_ice = 2.7 m (IA: H_ice = 1.5 m),
 #     with n = the MCR bollard speed 696 rpm = 11.6 rev/s (given below):
 #       Q_max = 10.9 * (1 - 0.36/1.2) * (1.1/1.2)^0.16 * (11.6*1.2)^0.17 * 1.2^3 = 20.3 kN*m
 #     (without a bollard speed the rule takes n = n_n = 12.5 rev/s for an electric FP drive: 20.6 kN*m).
 #     J = 15 kg*m^2 (NAB propeller of about 300 kg, radius of gyration 0.22 m) plus 25 % entrained water
-#     (rule of thumb quoted in theory.md §5.3; replace with a Parsons-type regression for a real design).
+#     (a common rule of thumb; replace with a Parsons-type regression for a real design).
 #   * Motor: 600 kW at 750 rpm, rated torque 7.64 kN*m; overload torque Q_motor = 1.2 * rated = 9.17 kN*m
 #     up to rated speed, then power-limited (720 kW) above it. The curve points above 750 rpm are 720 kW/omega.
 #     Rotor J = 40 kg*m^2 (8-pole machine of this rating). Speed loop: PI tuned for 1 Hz bandwidth, damping
@@ -23,9 +23,10 @@
 #     ki = (2*pi*1 Hz)^2*65.1 = 2570 N*m/rad.
 #   * Bollard: 696 rpm, assuming the bollard torque coefficient is 25 % above free running and the motor
 #     limited to rated power: (n_b/750)^3 = 1/1.25.
-#   * Shafts: G = 80 GPa, density 7850 kg/m^3 (theory.md §5.1). Propeller shaft 150 mm and motor shaft
-#     130 mm in quenched and tempered 42CrMo4 (uts 900 MPa, yield 650 MPa); Cardan intermediate tube
-#     193.7 x 11 mm in a high-strength tube steel. Shaft damping: dynamic magnifier 60 (loss factor 0.017).
+#   * Shafts: G = 80 GPa, density 7850 kg/m^3 (the defaults, docs/theory.md §3.1). Propeller shaft 150 mm
+#     and motor shaft 130 mm in quenched and tempered 42CrMo4 (uts 900 MPa, yield 650 MPa); Cardan
+#     intermediate tube 193.7 x 11 mm in a high-strength tube steel. Shaft damping: dynamic magnifier 60
+#     (loss factor 0.017).
 #   * Elastic coupling: dynamic stiffness 1.5 MN*m/rad, relative damping psi = 0.9 (rubber elements of high
 #     Shore hardness), T_KN 25 kN*m, T_Kmax 75 kN*m: sized so that 0.8 * T_Kmax = 60 kN*m stays above the
 #     resonant ice response (about 2 x Q_max plus the mean torque in our linear estimate at 507 rpm).
@@ -68,7 +69,7 @@ propeller:
   distance_to_joint: 1.75 m             # propeller plane to the centre of UJ2
   bollard_speed: 696 rpm
   torque_at_rated: 7.64 kN*m            # free running at 750 rpm = 600 kW / 78.54 rad/s
-  blade_root:                            # for the blade failure load F_ex (rules.md §1.8)
+  blade_root:                            # for the blade failure load F_ex (KR Ch 1 605.4)
     radius: 0.20 m
     chord: 0.30 m
     thickness: 0.055 m
@@ -138,7 +139,7 @@ line:                                    # from the motor (on deck) to the prope
       d: 150 mm
       material: {uts: 900 MPa, yield: 650 MPa, kind: alloy}
       section: propeller
-      ck: 0.55                           # UR M68 C_K for a propeller shaft (rules.md §3)
+      ck: 0.55                           # UR M68 C_K for a propeller shaft (KR 5-4 Table 5.4.1)
       damping: {dynamic_magnifier: 60}
   - inertia: {name: propeller, J: 15 kg*m^2}
 

@@ -1,6 +1,6 @@
 """shaftcheck: propeller-ice transient analysis of ship shaft lines with Cardan joints.
 
-Public API (mirrors the pipeline, DESIGN §2)::
+Public API (mirrors the pipeline stages)::
 
     spec = load_spec("vessel.yaml")          # shaftcheck.spec
     line = build_model(spec)                 # shaftcheck.model

@@ -1,6 +1,6 @@
 """Exception types shared by every stage.
 
-The command line maps them to exit codes (DESIGN §1): ``SpecError`` -> 2 (bad input),
+The command line maps them to exit codes (docs/verdict.md §8): ``SpecError`` -> 2 (bad input),
 ``AnalysisError`` and its subclasses -> 3 (analysis failed). Lower stages raise them; only the CLI
 turns them into exit codes.
 """

@@ -1,4 +1,4 @@
-"""Orchestration of the stages (DESIGN §2): spec -> model -> plan -> scan.
+"""Orchestration of the stages (README, "Layout"): spec -> model -> plan -> scan.
 
 This module sits above the stages and composes them; the stages themselves do not import one another
 upward (the solver sees arrays only, the scan sees the solver and its own plan data). The CLI and the
@@ -397,7 +397,7 @@ def _histories(
 def band_amplitudes(t: np.ndarray, torque: np.ndarray) -> list[float]:
     """Peak amplitude [N*m] of the torque in each band of ``BANDS_HZ``: zero-phase 4th-order Butterworth
     band filters (scipy.signal.sosfiltfilt) on the uniformly sampled history, mean removed
-    (theory.md §5.4; the reference paper reports 0–150, 150–500 and > 500 Hz)."""
+    (docs/dossier.md, section 10; the reference paper reports 0–150, 150–500 and > 500 Hz)."""
     from scipy.signal import butter, sosfiltfilt
 
     dt = float(np.median(np.diff(t)))
@@ -442,7 +442,7 @@ def richardson_error(peak_dt: float, peak_half_dt: float, order: int = 2) -> flo
 def post_analyses(
     line: ShaftLine, plan: ScanPlan, scan: ScanResult, dt_check: bool = True, coupling_check: bool = True
 ) -> dict[str, Any]:
-    """Recompute what the dossier shows beyond envelopes (DESIGN §5, §7).
+    """Recompute what the dossier shows beyond envelopes (docs/dossier.md, sections 9, 10 and 12).
 
     * the worst-case time history of every spring (the grid point of its largest |torque|), with a
       consistency check: the recomputed peak equals the scan's to round-off (same code, same state);

@@ -23,8 +23,9 @@ def joint_line(
     c_beta: float = 0.0,
     max_torque: float = 1e7,
 ) -> ShaftLine:
-    """The 4-DOF model of reference/theory.md §3.5: motor 2000, yokes 50/50, propeller 3000 kg*m^2,
-    k1 = 5, k2 = 3 MN*m/rad, spider 2/2/4 kg*m^2, J_beta 5000 kg*m^2, k_beta 50 MN*m/rad, beta0 8 deg."""
+    """The 4-DOF joint model of the solver verification (test_solver_verification.py): motor 2000,
+    yokes 50/50, propeller 3000 kg*m^2, k1 = 5, k2 = 3 MN*m/rad, spider 2/2/4 kg*m^2, J_beta 5000 kg*m^2,
+    k_beta 50 MN*m/rad, beta0 8 deg."""
     bodies = (
         Body("motor", 2000.0),
         Body("yoke in", 50.0),

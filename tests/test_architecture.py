@@ -1,4 +1,4 @@
-"""Layering (DESIGN §2): lower stages never import higher ones; the solver sees arrays only.
+"""Layering (README, "Layout"): lower stages never import higher ones; the solver sees arrays only.
 
 Checked statically on the source (imports anywhere in a module, including inside functions)."""
 

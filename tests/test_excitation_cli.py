@@ -71,7 +71,8 @@ def test_excitation_json(spec_file: Path) -> None:
     assert q["branch"] == "small" and q["n_rev_per_s"] == pytest.approx(5.0, rel=1e-12)
     cases = {c["case"]: c for c in data["cases"]}
     assert set(cases) == {1, 2, 3, 4}
-    # rules.md §1.7 peaks for Z = 5; IA Super: N_Q = 3.5 (1260 deg). Hand count of pulse starts < 1260 deg:
+    # peaks for Z = 5 of docs/rules.md, Verification; IA Super: N_Q = 3.5 (1260 deg). Hand count of
+    # pulse starts < 1260 deg:
     # first train i*72 + m*360 -> 4+4+4+3+3 = 18 (Z*N_Q = 17.5); second block (case 3) 36 + i*72 + m*360
     # -> 4+4+3+3+3 = 17, so case 3 has 35 pulses
     assert cases[1]["peak_over_q_max"] == pytest.approx(0.75, abs=5e-4)

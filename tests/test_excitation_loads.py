@@ -80,7 +80,7 @@ def test_q_max_for_spec_small_branch_electric_fp() -> None:
 
 
 def test_q_max_for_spec_e1_diesel_fp() -> None:
-    # rules.md §5 E1 through a spec: diesel FP, n_n = 2.0 rps (120 rpm, direct drive), n = 0.85 n_n
+    # docs/rules.md E1 through a spec: diesel FP, n_n = 2.0 rps (120 rpm, direct drive), n = 0.85 n_n
     # -> 726.1 kNm
     spec = make_spec(
         propeller={"diameter": 5.0, "hub_diameter": 1.2, "pitch_07": 4.0, "distance_to_joint": 3.0},
@@ -97,7 +97,7 @@ def test_q_max_for_spec_e1_diesel_fp() -> None:
 
 
 def test_q_max_for_spec_e2_cp_ia_super() -> None:
-    # rules.md §5 E2: CP, bollard pitch unknown: P07 = 0.7*3.0 = 2.1; n = n_n = 3 rps = 180 rpm -> 282.7 kNm
+    # docs/rules.md E2: CP, bollard pitch unknown: P07 = 0.7*3.0 = 2.1; n = n_n = 3 rps = 180 rpm -> 282.7 kNm
     spec = make_spec(
         vessel={"ice_class": "IA Super"},
         propeller={"diameter": 3.0, "hub_diameter": 0.9, "pitch_07": 3.0, "pitch": "controllable"},
@@ -119,7 +119,7 @@ def test_q_max_for_spec_e2_cp_ia_super() -> None:
 
 
 def test_q_max_for_spec_e3_polar_class() -> None:
-    # rules.md §5 E3: PC5 ducted FP electric, D = 4, d = 1.2, P07 = 3.2, n = 2.5 rps (150 rpm) -> 589.4 kNm
+    # docs/rules.md E3: PC5 ducted FP electric, D = 4, d = 1.2, P07 = 3.2, n = 2.5 rps (150 rpm) -> 589.4 kNm
     spec = make_spec(
         vessel={"ice_class": "PC5", "rules": "iacs-ur-i3-rev2"},
         propeller={"diameter": 4.0, "hub_diameter": 1.2, "pitch_07": 3.2, "kind": "ducted"},

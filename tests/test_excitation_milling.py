@@ -28,7 +28,7 @@ def _params(case: int, blades: int, h: float = 1.5, rules: str = "fsicr-2017"):
 
 
 def test_parameters_from_tables() -> None:
-    # rules.md §1.3 Table 1.21: case 1 Z=5 -> Cq 0.75, alpha_i 72 deg; case 3 two blocks, shift 360/(2Z)
+    # KR Ch 1 Table 1.21: case 1 Z=5 -> Cq 0.75, alpha_i 72 deg; case 3 two blocks, shift 360/(2Z)
     p = _params(1, 5)
     assert p.cq == 0.75
     assert p.alpha_i == pytest.approx(math.radians(72), rel=1e-15)
@@ -47,8 +47,8 @@ def test_parameters_from_tables() -> None:
         milling_parameters(1, 4, 0.0, "fsicr-2017")
 
 
-# expected peaks of the summed sequence as a multiple of Q_max: rules.md §1.7 (DERIVED): 0.75 (case 1),
-# 0.5 (cases 3 and 4), case 2: 1.0 (Z=3, 4), 1.338 (Z=5), 1.532 (Z=6)
+# expected peaks of the summed sequence as a multiple of Q_max: docs/rules.md, Verification (DERIVED):
+# 0.75 (case 1), 0.5 (cases 3 and 4), case 2: 1.0 (Z=3, 4), 1.338 (Z=5), 1.532 (Z=6)
 _PEAKS = {
     (1, 3): 0.75, (1, 4): 0.75, (1, 5): 0.75, (1, 6): 0.75,
     (2, 3): 1.0, (2, 4): 1.0, (2, 5): 1.338, (2, 6): 1.532,
@@ -74,7 +74,7 @@ def test_case2_z5_peak_closed_form() -> None:
                                                   ("PC1", 4.0, "iacs-ur-i3-rev2")])  # fmt: skip
 @pytest.mark.parametrize("blades", [3, 4, 5, 6])
 def test_impacts_equal_z_times_nq_for_integer_nq(cls: str, h: float, rules: str, blades: int) -> None:
-    # rules.md §1.3: number of impacts = Z * N_Q (N_Q = 2 H_ice: 3 for IA, 2 for IC, 8 for PC1); case 3 has
+    # KR Ch 1 605.6(4): number of impacts = Z * N_Q (N_Q = 2 H_ice: 3 for IA, 2 for IC, 8 for PC1); case 3 has
     # two ice blocks, so twice as many pulses
     for case in (1, 2, 4):
         p = milling_parameters(case, blades, h, rules)

@@ -1,10 +1,10 @@
 """Verification of the Cardan-joint kinematics (shaftcheck.model.joints), cases V2-V6.
 
-Expected values come from closed forms, from the table of the shared reference notes theory.md §1.1
+Expected values come from closed forms, from the table of docs/theory.md §2.3
 (printed to 4-7 significant digits, so compared to half a unit of the last printed digit), and
 from an independent vector construction of the joint written here: the spider arms are unit
 vectors, arm 1 in the input yoke, arm 2 perpendicular to arm 1 and to the output shaft axis
-(theory.md §1.1/§1.4/§1.5). Nothing here uses the formulas under test to build the reference.
+(docs/theory.md §2.1/§2.5/§2.6). Nothing here uses the formulas under test to build the reference.
 """
 
 from __future__ import annotations
@@ -85,7 +85,7 @@ def max_abs(f, lo: float = 0.0, hi: float = math.pi) -> float:
 
 # ---- V2: kinematics table and the transmission identity ------------------------------------------
 
-# theory.md §1.1 table: beta, 1/cos (max R), cos (min R), U, 2r, 2r^2, cardan error max [deg]
+# docs/theory.md §2.3 table: beta, 1/cos (max R), cos (min R), U, 2r, 2r^2, cardan error max [deg]
 TABLE = [
     (3.0, 1.001372, 0.998630, 2.742811e-3, 1.371405e-3, 9.404e-7, 0.039288),
     (5.0, 1.003820, 0.996195, 7.625139e-3, 3.812556e-3, 7.268e-6, 0.109222),
@@ -236,19 +236,19 @@ def test_v5_crossed(arrangement):
     b = 8 * DEG
     t = np.linspace(-4.0, 4.0, 201)
     th3 = model_double(t, b, b, 0.0)  # crossed: yoke angle 90 deg -> psi = 0
-    # tan t3 = tan t1 / cos^2 b (theory.md §1.5)
+    # tan t3 = tan t1 / cos^2 b (docs/theory.md §2.6)
     assert np.max(np.abs(np.sin(th3) * math.cos(b) ** 2 * np.cos(t) - np.cos(th3) * np.sin(t))) < 1e-12
     vec = np.array([double_cardan_vectors(x, b, b, math.pi / 2, arrangement) for x in t])
     assert np.max(np.abs(vec - th3)) < 1e-12
     err = max_abs(lambda x: float(model_double(x, b, b, 0.0)) - x)
-    assert math.degrees(err) == pytest.approx(0.5603, abs=1e-4)  # theory.md §1.5
+    assert math.degrees(err) == pytest.approx(0.5603, abs=1e-4)  # docs/theory.md §2.6
 
 
 @pytest.mark.parametrize("arrangement", ["Z", "W"])
 def test_v5_unequal_angles_in_phase(arrangement):
     ba, bb = 8 * DEG, 5 * DEG
     err = max_abs(lambda x: float(model_double(x, ba, bb, math.pi / 2)) - x)
-    assert math.degrees(err) == pytest.approx(0.1709, abs=1e-4)  # theory.md §1.5
+    assert math.degrees(err) == pytest.approx(0.1709, abs=1e-4)  # docs/theory.md §2.6
     # equals one joint with cos(b_eq) = cos(b1)/cos(b2)
     b_eq = math.acos(math.cos(ba) / math.cos(bb))
     assert err == pytest.approx(float(jk.cardan_error_max(b_eq)), rel=1e-9)
@@ -260,7 +260,7 @@ def test_v5_unequal_angles_in_phase(arrangement):
 @pytest.mark.parametrize("phi_deg", [10.0, 30.0, -25.0, 60.0])
 def test_v5_general_yoke_angle_sign_convention(phi_deg):
     # psi = 90 deg - yoke_angle, yoke angle measured from the second joint's intermediate yoke forward to
-    # the first joint's (docs/theory.md §1.4); checked against the vector construction.
+    # the first joint's (docs/theory.md §1.3); checked against the vector construction.
     phi = phi_deg * DEG
     ba, bb = 8 * DEG, 6 * DEG
     t = np.linspace(-4.0, 4.0, 81)
@@ -328,7 +328,7 @@ def test_v6_derivatives_vs_finite_differences(t, b):
 
 
 def test_spider_mean_inertia_closed_form():
-    # <J_s> over a revolution = I1 s^2/(2c) + I2 (1 - c) + I3 c (docs/theory.md §2.3, from <1/D> = 1/c and
+    # <J_s> over a revolution = I1 s^2/(2c) + I2 (1 - c) + I3 c (docs/theory.md §2.4, from <1/D> = 1/c and
     # its derivative with respect to s^2); checked by adaptive quadrature
     I1, I2, I3 = 0.7, 1.3, 2.0
     for b in (3 * DEG, 8 * DEG, 30 * DEG):
@@ -340,7 +340,7 @@ def test_spider_mean_inertia_closed_form():
 
 
 def test_offset_output_angle_in_phase_equals_inverse_joint():
-    # F(t + 90 deg, b) - 90 deg = F(t, 1/cos b): tan t_out = cos(b) tan t (theory.md §2.2 form)
+    # F(t + 90 deg, b) - 90 deg = F(t, 1/cos b): tan t_out = cos(b) tan t (docs/theory.md §2.6)
     b = 7 * DEG
     t = np.linspace(-3, 3, 61)
     out = jk.offset_output_angle(t, b, math.pi / 2)

@@ -1,8 +1,8 @@
 """Campbell diagram (shaftcheck.model.campbell): crossings, order referral, serialisation, figure.
 
 Expected crossing speeds are the closed form n = 60 f / m [1/min] for an order-m line meeting a
-natural frequency f (theory.md §4 V17: forced peaks at n = 60 f_i / order); the frequency of a
-two-inertia line is sqrt(k (J1 + J2)/(J1 J2)) / (2 pi) (theory.md §4 V1).
+natural frequency f (docs/validation.md V17: forced peaks at n = 60 f / order); the frequency of a
+two-inertia line is sqrt(k (J1 + J2)/(J1 J2)) / (2 pi) (docs/validation.md V1).
 """
 
 from __future__ import annotations

@@ -60,7 +60,7 @@ def test_small_line_table_and_json(tmp_path):
     path = write(tmp_path, SMALL)
     r = run(path)
     assert r.exit_code == 0, r.output
-    assert "27.57" in r.stdout  # theory.md §4 V1: 27.566445 Hz
+    assert "27.57" in r.stdout  # docs/validation.md V1: 27.566445 Hz
     assert "Campbell crossings" in r.stdout
     r = run(path, "--json")
     assert r.exit_code == 0, r.output
@@ -159,7 +159,7 @@ def test_missing_file_is_exit_2(tmp_path):
 
 
 def test_speed_option_sets_propeller_damping(tmp_path):
-    # propeller damping 2 Q0 w / w0^2 (theory.md §5.3) grows with speed, so does the first mode's zeta
+    # propeller damping 2 Q0 w / w0^2 (docs/theory.md §4.3) grows with speed, so does the first mode's zeta
     path = write(tmp_path, SMALL)
     z = []
     for rpm in ("0", "450", "900"):

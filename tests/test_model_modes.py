@@ -1,7 +1,7 @@
 """Linearised free vibration (shaftcheck.model.modes): V1, V1b, openTorsion, V7, averaging, damping.
 
-Each expected value names its source: a closed form, the shared reference notes (theory.md §4 V1,
-V1b, V7), openTorsion 0.3.2 as an independent eigen-solver, or a closed-form revolution average
+Each expected value names its source: a closed form, the verification cases of docs/validation.md
+(V1, V1b, V7), openTorsion 0.3.2 as an independent eigen-solver, or a closed-form revolution average
 derived in docs/theory.md §4.2 and checked here by adaptive quadrature.
 """
 
@@ -66,7 +66,8 @@ def test_v1_two_inertias():
     res = modal_analysis(chain([1000.0, 500.0], [10e6]))
     closed = math.sqrt(10e6 * 1500.0 / (1000.0 * 500.0)) / (2 * math.pi)  # sqrt(k (J1+J2)/(J1 J2))
     assert res.natural_frequencies_hz[1] == pytest.approx(closed, rel=1e-9)
-    assert res.natural_frequencies_hz[1] == pytest.approx(27.566445, abs=5e-7)  # theory.md §4 V1, printed
+    # the value printed in docs/validation.md V1
+    assert res.natural_frequencies_hz[1] == pytest.approx(27.566445, abs=5e-7)
     assert res.kind == ["rigid", "torsional"] and res.number == [0, 1]
     assert res.natural_frequencies_hz[0] == 0.0 and res.damping_ratios[0] is None
     # mass-normalised: phi^T M phi = I
@@ -79,7 +80,7 @@ def test_v1b_three_equal_inertias():
     res = modal_analysis(chain([J, J, J], [k, k]))
     w = 2 * np.pi * res.natural_frequencies_hz
     assert w[0] == 0.0
-    assert w[1] == pytest.approx(math.sqrt(k / J), rel=1e-9)  # theory.md §4 V1b
+    assert w[1] == pytest.approx(math.sqrt(k / J), rel=1e-9)  # docs/validation.md V1b
     assert w[2] == pytest.approx(math.sqrt(3 * k / J), rel=1e-9)
     # mode 1: the middle inertia is a node, the end springs twist equally and in opposite sense
     assert res.body_amplitudes[1, 1] == pytest.approx(0.0, abs=1e-12)
@@ -124,7 +125,7 @@ def test_overdamped_mode():
 
 
 def test_propeller_damping_linearised():
-    # c_p = dQ/dw = 2 Q0 w / w0^2 for Q = Q0 (w/w0)^2 (theory.md §5.3)
+    # c_p = dQ/dw = 2 Q0 w / w0^2 for Q = Q0 (w/w0)^2 (docs/theory.md §4.3)
     q0, w0 = 5e4, 20.0
     line = chain([100.0, 300.0], [1e6], q0=q0, w0=w0)
     for w in (0.0, 10.0, 20.0):
@@ -163,7 +164,8 @@ def single_joint_line(beta, I=(0.3, 0.4, 0.6), dynamic=False, k_beta=0.0, J_beta
 def test_v7_beta_zero_is_plain_chain():
     line = single_joint_line(0.0)
     M, _, K = linear_matrices(line)
-    # plain chain: the input coordinate carries both yokes and the spider as a rigid I3 (theory.md §4 V7)
+    # plain chain: the input coordinate carries both yokes and the spider as a rigid I3
+    # (docs/validation.md V7)
     ref = chain([30.0, 2.0 + 1.5 + 0.6, 50.0], [2e6, 1e6])
     Mr, _, Kr = linear_matrices(ref)
     np.testing.assert_allclose(M, Mr, rtol=0, atol=1e-12)
@@ -178,7 +180,7 @@ def test_single_joint_averaging_closed_forms():
     I1, I2, I3 = 0.3, 0.4, 0.6
     M, _, K = linear_matrices(single_joint_line(b, (I1, I2, I3)))
     s, c = math.sin(b), math.cos(b)
-    r2 = (1 + c * c) / (2 * c)  # <R^2>, theory.md §1.1
+    r2 = (1 + c * c) / (2 * c)  # <R^2>, docs/theory.md §2.2
     js = I1 * s * s / (2 * c) + I2 * (1 - c) + I3 * c  # <J_s>, docs/theory.md §4.2
     assert M[1, 1] == pytest.approx(2.0 + 1.5 * r2 + js, rel=1e-13)
     assert M[0, 1] == 0.0 and M[1, 2] == 0.0

@@ -40,11 +40,11 @@ RPM = 2 * math.pi / 60
 
 
 # --------------------------------------------------------------------------------------------------
-# Q_max: rules.md §5 hand computations (DERIVED, 4 significant figures)
+# Q_max: hand computations E1-E3 of docs/rules.md, Verification (DERIVED, 4 significant figures)
 
 
 def test_e1_fsicr_ia_open_fp_diesel_large_branch() -> None:
-    # rules.md §5 E1: D=5, d=1.2, P07=4, n = 0.85*2.0 = 1.70 rps, H_ice=1.5 -> D > D_limit = 2.7 -> 726.1 kNm
+    # E1: D=5, d=1.2, P07=4, n = 0.85*2.0 = 1.70 rps, H_ice=1.5 -> D > D_limit = 2.7 -> 726.1 kNm
     n = propeller_speed_for_qmax(2.0 * RPS, "fixed", "diesel")
     assert n.rev_per_s == pytest.approx(1.70, rel=1e-12)
     q = derive_q_max("fsicr-2017", 5.0, 1.2, 4.0, n.value, h_ice("IA"), "open", "IA", speed=n)
@@ -55,7 +55,7 @@ def test_e1_fsicr_ia_open_fp_diesel_large_branch() -> None:
 
 
 def test_e2_fsicr_ia_super_open_cp_small_branch() -> None:
-    # rules.md §5 E2: D=3, d=0.9, P07 = 0.7*3.0 = 2.1 (bollard pitch unknown), n = n_n = 3.0 rps,
+    # E2: D=3, d=0.9, P07 = 0.7*3.0 = 2.1 (bollard pitch unknown), n = n_n = 3.0 rps,
     # H_ice = 1.75 -> D_limit = 3.15 -> small branch -> 282.7 kNm
     p = pitch_for_qmax(3.0, "controllable")
     assert p.value == pytest.approx(2.1, rel=1e-12)
@@ -68,7 +68,7 @@ def test_e2_fsicr_ia_super_open_cp_small_branch() -> None:
 
 
 def test_e3_ur_i3_pc5_ducted_large_branch() -> None:
-    # rules.md §5 E3: PC5 ducted FP electric, D=4, d=1.2, P07=3.2, n=2.5 rps, H_ice=2.0, k=10.4 -> 589.4 kNm
+    # E3: PC5 ducted FP electric, D=4, d=1.2, P07=3.2, n=2.5 rps, H_ice=2.0, k=10.4 -> 589.4 kNm
     n = propeller_speed_for_qmax(2.5 * RPS, "fixed", "electric_motor", rules="iacs-ur-i3-rev2")
     assert n.rev_per_s == pytest.approx(2.5, rel=1e-12)
     q = derive_q_max("iacs-ur-i3-rev2", 4.0, 1.2, 3.2, n.value, h_ice("PC5"), "ducted", "PC5")
@@ -86,10 +86,10 @@ def test_q_max_is_in_newton_metres() -> None:
 @pytest.mark.parametrize(("kind", "c_small", "c_large"), [("open", 10.9, 20.7), ("ducted", 7.7, 14.6)])
 @pytest.mark.parametrize("h", [1.0, 1.2, 1.5, 1.75])
 def test_fsicr_branches_meet_at_d_limit(kind: str, c_small: float, c_large: float, h: float) -> None:
-    # rules.md §1.2 DERIVED: at D = D_limit = 1.8 H the branch ratio is (c_small/c_large) * 1.8^1.1,
-    # independent of the other inputs: 1.0052 for open (rules.md rounds this to "0.5 %") and 1.0068 for ducted
-    # (14.6 = 1.896 * 7.7). The brief's "<= 0.5 %" holds for UR I3 (next test) but not exactly for FSICR:
-    # the test pins the closed-form gap instead and bounds it by 0.7 %.
+    # docs/rules.md decision 7 (DERIVED): at D = D_limit = 1.8 H the branch ratio is
+    # (c_small/c_large) * 1.8^1.1, independent of the other inputs: 1.0052 for open (often rounded to
+    # "0.5 %") and 1.0068 for ducted (14.6 = 1.896 * 7.7). The brief's "<= 0.5 %" holds for UR I3 (next
+    # test) but not exactly for FSICR: the test pins the closed-form gap instead and bounds it by 0.7 %.
     d_lim = d_limit_torque(h)
     assert d_lim == pytest.approx(1.8 * h, rel=1e-12)
     small = derive_q_max("fsicr-2017", d_lim, 0.3 * d_lim, 0.8 * d_lim, 4.0 * RPS, h, kind)
@@ -103,7 +103,8 @@ def test_fsicr_branches_meet_at_d_limit(kind: str, c_small: float, c_large: floa
 @pytest.mark.parametrize("kind", ["open", "ducted"])
 @pytest.mark.parametrize("cls", ["PC1", "PC3", "PC5", "PC6", "PC7"])
 def test_ur_i3_branches_meet_at_d_limit(kind: str, cls: str) -> None:
-    # rules.md §1.2: UR I3 large = 1.9*k*...*D^1.9*H^1.1 vs k*...*D^3 -> 1.9 vs 1.8^1.1 = 1.9091 (0.5 %)
+    # docs/rules.md decision 7: UR I3 large = 1.9*k*...*D^1.9*H^1.1 vs k*...*D^3
+    # -> 1.9 vs 1.8^1.1 = 1.9091 (0.5 %)
     h = h_ice(cls)
     d_lim = d_limit_torque(h, "iacs-ur-i3-rev2")
     small = derive_q_max(
@@ -117,7 +118,8 @@ def test_ur_i3_branches_meet_at_d_limit(kind: str, cls: str) -> None:
 
 
 def test_ur_i3_k_by_class_group() -> None:
-    # rules.md §1.2: k_open 14.7 (PC1-PC5) / 10.9 (PC6-PC7); ratio of Q_max for identical small-D inputs
+    # KR Ch 2 305.6(1)-(2): k_open 14.7 (PC1-PC5) / 10.9 (PC6-PC7); ratio of Q_max for identical
+    # small-D inputs
     a = q_max_ur_i3(2.0, 0.6, 1.6, 3 * RPS, 2.0, "open", "PC5")
     b = q_max_ur_i3(2.0, 0.6, 1.6, 3 * RPS, 2.0, "open", "PC6")
     assert a / b == pytest.approx(14.7 / 10.9, rel=1e-12)
@@ -149,7 +151,7 @@ def test_derivation_records_inputs() -> None:
 
 
 # --------------------------------------------------------------------------------------------------
-# speed, pitch, Q_emax (rules.md §1.2 Tables 1.18/1.19, §1.5 Table 1.20)
+# speed, pitch, Q_emax (KR Ch 1 Tables 1.18/1.19 and Table 1.20; KR Ch 2 Tables 2.14, 2.17)
 
 
 def test_propeller_speed_choice() -> None:
@@ -174,7 +176,7 @@ def test_pitch_choice() -> None:
 
 
 def test_q_emax_table() -> None:
-    # rules.md §1.5 Table 1.20: FP diesel 0.75 Q_n; FP turbine Q_n; CP other Q_n; electric Q_motor
+    # KR Ch 1 Table 1.20: FP diesel 0.75 Q_n; FP turbine Q_n; CP other Q_n; electric Q_motor
     assert q_emax("fixed", "diesel", q_n=100e3).value == pytest.approx(75e3, rel=1e-15)
     assert q_emax("fixed", "turbine", q_n=100e3).value == pytest.approx(100e3, rel=1e-15)
     assert q_emax("controllable", "diesel", q_n=100e3).value == pytest.approx(100e3, rel=1e-15)
@@ -187,7 +189,7 @@ def test_q_emax_table() -> None:
 
 
 # --------------------------------------------------------------------------------------------------
-# shortcut (rules.md §1.6)
+# shortcut (KR Ch 1 605.6(3); KR Ch 2 305.6(4))
 
 
 def test_shortcut_two_inertia_example_by_hand() -> None:
@@ -220,12 +222,12 @@ def test_shortcut_window() -> None:
 
 
 # --------------------------------------------------------------------------------------------------
-# frequency domain (rules.md §1.7)
+# frequency domain (KR Ch 1 Table 1.22; KR Ch 2 Table 2.16)
 
 
 def test_frequency_domain_lookup_and_torque() -> None:
     c = frequency_domain_coefficients(1, 4)
-    # rules.md §1.7 Z=4 case 1: 0.45 / 0.36 / -90 / 0.06 / -90 / 1
+    # KR Ch 1 Table 1.22, Z=4 case 1: 0.45 / 0.36 / -90 / 0.06 / -90 / 1
     assert (c.cq0, c.cq1, c.cq2, c.e0) == (0.45, 0.36, 0.06, 1)
     assert c.alpha1 == pytest.approx(-math.pi / 2, rel=1e-15)
     assert c.discrepancies == ()
@@ -242,7 +244,7 @@ def test_frequency_domain_lookup_and_torque() -> None:
 
 
 # --------------------------------------------------------------------------------------------------
-# N_ice (rules.md §1.8)
+# N_ice (KR Ch 1 605.4(9))
 
 
 def test_k2_branches_continuous_and_values() -> None:
@@ -251,7 +253,7 @@ def test_k2_branches_continuous_and_values() -> None:
     assert k2_submersion(0.5) == pytest.approx(0.6, rel=1e-15)
     assert k2_submersion(2.0) == pytest.approx(0.2, rel=1e-15)
     assert k2_submersion(3.0) == pytest.approx(0.1, rel=1e-15)
-    for f in (0.0, 1.0, 2.5):  # the reconstructed intervals meet (rules.md: continuous at 1 and 2.5)
+    for f in (0.0, 1.0, 2.5):  # the reconstructed intervals meet (n_ice_k2 note, rules/fsicr-2017.yaml)
         assert k2_submersion(f - 1e-12) == pytest.approx(k2_submersion(f + 1e-12), abs=1e-9)
     assert submersion_f(h0=4.0, H_ice=1.5, D=2.5) == pytest.approx(1.0, rel=1e-15)
 
@@ -262,14 +264,14 @@ def test_n_ice() -> None:
 
 
 def test_milling_revolutions() -> None:
-    # rules.md §1.3 DERIVED: N_Q = 2 H_ice -> 3.5 (IA Super), 2.4 (IB), 8 (PC1)
+    # KR Ch 1 605.6(4), KR Ch 2 305.6(3): N_Q = 2 H_ice -> 3.5 (IA Super), 2.4 (IB), 8 (PC1)
     assert milling_revolutions(h_ice("IA Super")) == 3.5
     assert milling_revolutions(h_ice("IB")) == pytest.approx(2.4, rel=1e-15)
     assert milling_revolutions(h_ice("PC1"), "iacs-ur-i3-rev2") == 8.0
 
 
 # --------------------------------------------------------------------------------------------------
-# blade forces (rules.md §1.8)
+# blade forces (KR Ch 1 605.4; KR Ch 2 305.3)
 
 
 def test_fsicr_backward_force_open_large_by_hand() -> None:

@@ -1,4 +1,5 @@
-"""IACS UR M68 permissible torsional vibration stresses and minimum diameters (rules.md §3, §5 E4-E6)."""
+"""IACS UR M68 permissible torsional vibration stresses and minimum diameters (KR 5-4 202.1, KR 5-3 203-205;
+hand computations E4-E6 of docs/rules.md, Verification)."""
 
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ RPM = 2 * math.pi / 60
 
 
 def test_e4_minimum_diameters() -> None:
-    # rules.md §5 E4 (DERIVED): P = 5000 kW, n = 120 rpm, T = 600, F = 100, K1 = 1.0 -> d0 = 313.1 mm;
+    # E4 (DERIVED): P = 5000 kW, n = 120 rpm, T = 600, F = 100, K1 = 1.0 -> d0 = 313.1 mm;
     # as a propeller shaft with K2 = 1.22 -> d_p = 382.0 mm
     d0 = m68.min_diameter_intermediate(5000e3, 120 * RPM, 600 * MPA, F=100.0, K1=1.0)
     assert d0 * 1e3 == pytest.approx(313.1, abs=0.05)
@@ -27,7 +28,7 @@ def test_e4_minimum_diameters() -> None:
 
 
 def test_e5_tau_limits() -> None:
-    # rules.md §5 E5: d = 400 mm, C_K = 1.0, sigma_B = 600 -> C_D = 0.6306, tau_C(0.5) = 66.56,
+    # E5: d = 400 mm, C_K = 1.0, sigma_B = 600 -> C_D = 0.6306, tau_C(0.5) = 66.56,
     # tau_T(0.5) = 113.2, tau_C(0.9..1.05) = 36.74 N/mm^2
     assert m68.c_d(0.4) == pytest.approx(0.6306, abs=5e-5)
     assert m68.tau_c(0.5, 600 * MPA, 1.0, 0.4) / MPA == pytest.approx(66.56, abs=0.005)
@@ -37,7 +38,7 @@ def test_e5_tau_limits() -> None:
 
 
 def test_e6_propeller_shaft() -> None:
-    # rules.md §5 E6: d = 500 mm, C_K = 0.55, lambda = 0.6, sigma_B = 600 -> C_D = 0.6183, tau_C = 32.74,
+    # E6: d = 500 mm, C_K = 0.55, lambda = 0.6, sigma_B = 600 -> C_D = 0.6183, tau_C = 32.74,
     # tau_T = 75.05 N/mm^2
     assert m68.c_k("propeller_shaft") == 0.55
     assert m68.c_d(0.5) == pytest.approx(0.6183, abs=5e-5)
@@ -46,7 +47,7 @@ def test_e6_propeller_shaft() -> None:
 
 
 def test_branches_meet_at_lambda_0_9() -> None:
-    # rules.md §3: 3 - 2*0.9^2 = 1.38, so tau_C is continuous at the knee
+    # KR 5-4 202.1: 3 - 2*0.9^2 = 1.38, so tau_C is continuous at the knee
     below = m68.tau_c(0.9 - 1e-12, 550 * MPA, 0.8, 0.3)
     at = m68.tau_c(0.9, 550 * MPA, 0.8, 0.3)
     assert below == pytest.approx(at, rel=1e-10)
@@ -66,13 +67,13 @@ def test_domain_errors() -> None:
 
 
 def test_uts_caps() -> None:
-    # rules.md §3: sigma_B in tau_C <= 600 (carbon), <= 800 (low-alloy intermediate/thrust),
+    # KR 5-4 202.1: sigma_B in tau_C <= 600 (carbon), <= 800 (low-alloy intermediate/thrust),
     # <= 600 (propeller)
     assert m68.sigma_b_for_tau(900 * MPA, "intermediate", "carbon") == 600 * MPA
     assert m68.sigma_b_for_tau(900 * MPA, "thrust", "alloy") == 800 * MPA
     assert m68.sigma_b_for_tau(900 * MPA, "propeller", "alloy") == 600 * MPA
     assert m68.sigma_b_for_tau(500 * MPA, "intermediate", "carbon") == 500 * MPA
-    # rules.md §3.1: T in the diameter formula <= 760 (carbon), 800 (alloy), 600 (propeller)
+    # KR 5-3 203-205: T in the diameter formula <= 760 (carbon), 800 (alloy), 600 (propeller)
     assert m68.uts_for_diameter(900 * MPA, "intermediate", "carbon") == 760 * MPA
     assert m68.uts_for_diameter(900 * MPA, "intermediate", "alloy") == 800 * MPA
     assert m68.uts_for_diameter(900 * MPA, "stern_tube", "carbon") == 600 * MPA

@@ -168,7 +168,7 @@ def _one_point(plan, phases=(0.0, 180.0)):
 
 
 def test_without_inclinations_every_joint_starts_at_its_own_design_beta(examples):
-    # DESIGN §4 / docs/input.md: without analysis.inclinations each joint starts at its own beta; the
+    # docs/input.md (`analysis.inclinations`): without the list each joint starts at its own beta; the
     # point is labelled by the propeller-side joint (UJ2, 5 deg). UJ1 is a fixed joint at 3 deg here.
     from shaftcheck.model.modes import modal_analysis
     from shaftcheck.verdict import build_results

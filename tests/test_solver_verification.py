@@ -1,6 +1,6 @@
 """Verification of the equations of motion and the Newmark solver against independent references.
 
-Case numbers V7–V16 refer to the verification table of docs/validation.md (after reference/theory.md §4).
+Case numbers V7–V16 refer to the verification table of docs/validation.md.
 """
 
 from __future__ import annotations
@@ -57,7 +57,7 @@ def _kernel(sa, q, v, a, z=0.0, ice=None, th_p0=0.0):
     ],
 )
 def test_kernel_residual_equals_the_lagrangian_form(model):
-    """Random states of the theory.md 3.5 joint model (moving or held beta, spiders, dampers, PI)."""
+    """Random states of the 4-DOF joint model of solver_models.py (moving/held beta, spiders, dampers, PI)."""
     sa = system_arrays(joint_line(**model)).with_loads(t_ff=1e4)
     rng = np.random.default_rng(7)
     n = sa.n
@@ -156,8 +156,8 @@ def test_V7_zero_inclination_reduces_to_linear_chain():
 
 def test_V7_linear_chain_matches_opentorsion_transient():
     """openTorsion's dsim (zero-order-hold discretisation of the same linear chain) against the solver
-    with the ice table following time: agreement to the ZOH input lag, O(dt) (peers.md §2.10 measured
-    2.6e-4 of peak at 1e-5 s). Torques compared include the damper part, as openTorsion reports them."""
+    with the ice table following time: agreement to the ZOH input lag, O(dt) (docs/validation.md V7:
+    1e-3 of peak). Torques compared include the damper part, as openTorsion reports them."""
     import opentorsion as ot
 
     J = [300.0, 20.0, 50.0, 1500.0]
@@ -216,7 +216,7 @@ def test_V11_newmark_period_elongation():
     "td_over_T,Rd", [(0.1, 0.39627), (0.25, 0.94281), (0.5, 1.57080), (1.0, 1.73205), (1.5, 1.50000)]
 )
 def test_V12_half_sine_shock_spectrum(td_over_T, Rd):
-    """Undamped SDOF under F0 sin(pi t/td): max|u|/u_st (Chopra §4.8, re-derived in theory.md §4)."""
+    """Undamped SDOF under F0 sin(pi t/td): max|u|/u_st (Chopra §4.8; docs/validation.md V12)."""
     J, k = 1.0, (2 * math.pi * 10.0) ** 2  # 10 Hz
     T = 0.1
     td = td_over_T * T
@@ -343,7 +343,7 @@ def test_V15_second_order_convergence_against_radau():
         nsteps = round(t_end / dt)
         hist, _ = march(sa, q0, v0, dt, nsteps)
         ref = sol.sol(hist.t)[: q0.size].T
-        # driven-shaft torque error, normalised by its peak (theory.md §3.5)
+        # driven-shaft torque error, normalised by its peak
         errors.append(np.abs(hist.q - ref).max())
     r1, r2 = errors[0] / errors[1], errors[1] / errors[2]
     assert 3.7 < r1 < 4.3 and 3.7 < r2 < 4.3, errors
@@ -376,7 +376,7 @@ def test_V8_response_invariant_under_beta_sign():
 
 def test_V9_forced_second_order_joint_response():
     """Rotor behind a joint driven at constant speed: twist amplitude 4 r Omega^2 / sqrt((w0^2 - 4 Omega^2)^2
-    + (4 zeta w0 Omega)^2), r = tan^2(beta/2) (theory.md §2.6; exact for the first harmonic here)."""
+    + (4 zeta w0 Omega)^2), r = tan^2(beta/2) (docs/validation.md V9; exact for the first harmonic here)."""
     beta = math.radians(8.0)
     J, w0, zeta = 10.0, 2 * math.pi * 20.0, 0.05
     k = J * w0**2
@@ -470,8 +470,8 @@ def _porter_growth(zeta: float, ratio: float, periods: int = 600) -> float:
 
 def test_V10_parametric_instability_and_damping_threshold():
     """Porter model at 8 deg: unstable for shaft speed = omega0 when undamped or below the damping threshold
-    zeta_crit ~ r = tan^2(beta/2) = 0.00489 (theory notes §2.6: Floquet multiplier > 1 at zeta = 0.0045,
-    < 1 at 0.0052); outside the zone (Omega/omega0 = 0.97) the response stays bounded."""
+    zeta_crit ~ r = tan^2(beta/2) = 0.00489 (docs/validation.md V10; Floquet multiplier > 1 at
+    zeta = 0.0045, < 1 at 0.0052); outside the zone (Omega/omega0 = 0.97) the response stays bounded."""
     # inside the undamped zone [0.9953, 1.0050] the twist grows by an order of magnitude (44-61x measured)
     assert _porter_growth(0.0, 0.998) > 20.0
     assert _porter_growth(0.0, 1.0) > 20.0

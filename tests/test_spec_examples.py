@@ -3,7 +3,7 @@
 The natural frequencies are recomputed here with an independent lumping of the beta = 0 chain (every
 inertia and half of each shaft's rho*Ip*L on the nodes, yokes and the spider's normal inertia on the joint
 node, gear stages referred by 1/ratio^2, k = G*Ip/L) and numpy's eigenvalues of M^-1 K. Q_max is the
-FSICR 2017 605.6(1) / UR I3 Rev.2 305.6 formula (rules.md §1.2) evaluated by hand from the spec's values.
+FSICR 2017 605.6(1) / UR I3 Rev.2 305.6 formula (docs/rules.md) evaluated by hand from the spec's values.
 """
 
 from __future__ import annotations
@@ -78,7 +78,7 @@ def natural_frequencies(J: np.ndarray, k: np.ndarray) -> np.ndarray:
 
 
 def q_max_kNm(spec: Spec) -> float:
-    """Rule Q_max [kN*m] by hand (rules.md §1.2) with n = the MCR bollard speed (all examples give it)."""
+    """Rule Q_max [kN*m] by hand (docs/rules.md) with n = the MCR bollard speed (all examples give it)."""
     p = spec.propeller
     D, d, P = p.diameter, p.hub_diameter, p.pitch_07
     h_ice = {"IA Super": 1.75, "IA": 1.5, "IB": 1.2, "IC": 1.0, "PC5": 2.0}[spec.vessel.ice_class]

@@ -1,7 +1,7 @@
 """Ice bending moment about the normal to the shafts' plane at the Cardan joint nearest the propeller.
 
-This is shaftcheck's own load model (DESIGN §4), not rule text; the blade loads it starts from are the
-rule ones (Q_max milling torque, F_b backward blade force).
+This is shaftcheck's own load model (docs/rules.md, "Ice bending moment at the joint"), not rule text;
+the blade loads it starts from are the rule ones (Q_max milling torque, F_b backward blade force).
 
 Geometry (all vectors in the joint frame, origin at the joint centre):
 

@@ -11,8 +11,7 @@ Default orders (docs/theory.md §5):
   (FSICR 2017 / UR I3 Rev.2 ask for blade-order resonances: KR GC-14-E ch. 1 §605.6(3)-(4),
   ch. 2 §305.6(3)-(4));
 * joint orders 2 and 4 of every Cardan joint, relative to the speed of the joint's input shaft
-  (the speed ratio R = 1 + 2 sum r^n cos 2n theta has only even orders, shared reference notes
-  theory.md §1.1);
+  (the speed ratio R = 1 + 2 sum r^n cos 2n theta has only even orders, docs/theory.md §2.2);
 * the prime-mover harmonic orders of the spec (relative to the prime-mover shaft).
 
 Each crossing carries the band 0.8 n ... 1.2 n used by the rules' no-resonance shortcut (a first

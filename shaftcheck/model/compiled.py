@@ -62,7 +62,7 @@ def body_speed_ratios(line: ShaftLine) -> np.ndarray:
 def phase_reference_body(line: ShaftLine) -> int:
     """The body whose angle defines the ice start phase: the input yoke of the first Cardan joint
     (theta_1 = 0 when that yoke lies in the plane of the shafts), else the prime-mover body
-    (crank angle for a diesel), DESIGN §4."""
+    (crank angle for a diesel); docs/theory.md §8, step 2."""
     if line.joints:
         return line.joints[0].input_body
     return line.prime_mover.body

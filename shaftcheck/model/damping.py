@@ -123,7 +123,7 @@ def rayleigh_coefficients(omega1: float, zeta1: float, omega2: float, zeta2: flo
     -------
     (a [1/s], b [s])
 
-    Source: shared reference notes theory.md §5.2 (derived there; re-derived in docs/theory.md §3.4).
+    Source: docs/theory.md §3.4 (derivation).
     """
     if omega1 <= 0.0 or omega2 <= 0.0 or omega1 == omega2:
         raise ValueError("Rayleigh damping needs two distinct positive frequencies")
@@ -158,7 +158,7 @@ def modal_damping_matrix(
     -------
     C [N*m*s/rad], symmetric
 
-    Source: theory.md §5.2 of the shared reference notes (modal damping matrix); docs/theory.md §3.4.
+    Source: docs/theory.md §3.4 (modal damping matrix).
     """
     from scipy.linalg import eigh
 

@@ -22,7 +22,7 @@ Every function is written with numpy ufuncs only and calls no other function of 
 works on scalars and arrays from Python (the solver's compiled kernel has its own lane-wise form of the
 same relations in shaftcheck/solver/residual.py).
 
-References: ../docs/theory.md §1 (derivations); the transmission law tan(theta_out) = tan(theta)/cos(beta)
+References: docs/theory.md §1–§2 (derivations); the transmission law tan(theta_out) = tan(theta)/cos(beta)
 is the standard Hooke's-joint relation (e.g. Seherr-Thoss, Schmelz, Aucktor, *Universal Joints and
 Driveshafts*, Springer 2006, ch. 1); the spider rates and derivatives are derived in docs/theory.md
 and tested against finite differences of the spider rotation matrix (tests/test_joints.py).
@@ -113,7 +113,8 @@ def spider_rate_coefficient_derivatives(theta, beta):
     """Partial derivatives of the spider-rate coefficients with respect to theta and beta.
 
     Returns (da1_dth, da1_db, db1_dth, db1_db, da2_dth, da2_db, da3_dth, da3_db) [1/rad]
-    (b2 = b3 = 0 identically). Derived in docs/theory.md §1.3; tested against finite differences.
+    (b2 = b3 = 0 identically). Derived from the rates of docs/theory.md §2.4; tested against finite
+    differences.
     """
     s = np.sin(beta)
     c = np.cos(beta)

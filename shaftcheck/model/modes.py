@@ -205,8 +205,8 @@ def propeller_damping(torque_at_rated: float, rated_speed: float, speed: float) 
     rated_speed : omega0, rated (MCR) propeller speed [rad/s], > 0
     speed : omega, propeller speed of the linearisation [rad/s], >= 0
 
-    Source: shared reference notes theory.md §5.3 (propeller law from the open-water relation
-    Q = K_Q rho n^2 D^5 at fixed J); docs/theory.md §4.3.
+    Source: docs/theory.md §4.3 (the propeller law is the open-water relation Q = K_Q rho n^2 D^5
+    at a fixed advance ratio J).
     """
     return 2.0 * torque_at_rated * speed / (rated_speed * rated_speed)
 

@@ -3,7 +3,7 @@
     from shaftcheck.report import render
     render(doc, "out")            # -> {"pdf": out/report.pdf, "html": out/report.html}
 
-The report reads results only (docs/results-contract.md); it never runs an analysis (DESIGN §2).
+The report reads results only (docs/results-contract.md); it never runs an analysis.
 docs/dossier.md describes every section and where its numbers come from.
 """
 

@@ -1,4 +1,4 @@
-"""Dossier figures drawn from the results document (DESIGN §7; docs/dossier.md).
+"""Dossier figures drawn from the results document (docs/dossier.md).
 
 Each function takes plain data of the results document (docs/results-contract.md) and returns a
 matplotlib ``Figure`` built with the object API (no pyplot, so no global state and any backend,

@@ -1,8 +1,8 @@
-"""Render the compliance dossier (HTML and PDF) from a results document (DESIGN §7).
+"""Render the compliance dossier (HTML and PDF) from a results document (docs/dossier.md).
 
 The HTML is one self-contained file (inline CSS and SVG, no external resource); the PDF is printed
 from the same HTML by WeasyPrint (A4, running header with vessel name and revision, page numbers).
-The report stage reads results only; it never runs an analysis (DESIGN §2).
+The report stage reads results only; it never runs an analysis (docs/results-contract.md).
 
 Determinism: the same document (and the same SOURCE_DATE_EPOCH when the input gives no date) gives
 the same HTML byte for byte: figures are deterministic SVG (:mod:`shaftcheck.report.svg`), every

@@ -1,4 +1,4 @@
-"""Deterministic inline SVG from matplotlib figures (dossier figures, DESIGN §7).
+"""Deterministic inline SVG from matplotlib figures (dossier figures, docs/dossier.md).
 
 Every figure of the dossier is rendered with matplotlib's SVG backend and embedded in the HTML. Three
 things make the output byte-for-byte reproducible and safe to inline:

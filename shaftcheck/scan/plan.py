@@ -1,4 +1,4 @@
-"""The analysis grid: rule cases x speeds x ice start phases x inclinations (DESIGN §5).
+"""The analysis grid: rule cases x speeds x ice start phases x inclinations (docs/input.md, `analysis`).
 
 ``make_plan`` turns a validated spec and its model into a :class:`ScanPlan` that holds everything a
 worker needs besides the model: the rule's Q_max and milling parameters per case, the operating
@@ -6,7 +6,7 @@ point (propeller law, prime-mover reference) of every speed, the phases and incl
 solver settings. The plan is plain data (JSON round trip) so it can go to another process or a Dask
 worker and into the cache key.
 
-Speeds (FSICR 2017 605.6(4) / UR I3 Rev.2 305.6(3), rules.md §1.4): the operating range at the
+Speeds (FSICR 2017 605.6(4) / UR I3 Rev.2 305.6(3)): the operating range at the
 spec's step, MCR, MCR bollard (fixed-pitch plants), 105 % of MCR when a blade-order resonance sits
 just above MCR, and refined points around every blade-order Campbell crossing inside the range.
 """

@@ -195,8 +195,9 @@ def _groups_of_joints(kinds: list[str]) -> list[tuple[int, int]]:
 def joints_without_springs(spec: Spec) -> list[tuple[Loc, str]]:
     """A Cardan joint (or rigid double Cardan) with no spring anywhere on one of its sides.
 
-    theory.md §2.5 recommends a real spring (shaft or coupling) on each side of a joint; without one
-    the joint is rigidly tied to the line end and its torque is not carried by any spring.
+    A real spring (shaft or coupling) belongs on each side of a joint (the warning "Cardan joint without
+    a spring on one side" of docs/input.md §3); without one the joint is rigidly tied to the line end and
+    its torque is not carried by any spring.
     """
     out: list[tuple[Loc, str]] = []
     kinds = [item.kind for item in spec.line]
@@ -210,7 +211,7 @@ def joints_without_springs(spec: Spec) -> list[tuple[Loc, str]]:
                         ("line", idx, "cardan"),
                         f"no shaft, coupling or clutch on the {side} side of this Cardan joint: it is "
                         "rigidly tied "
-                        "to the line end (theory.md §2.5 recommends a spring on each side)",
+                        "to the line end (a real spring belongs on each side of a joint)",
                     )
                 )
     return out

@@ -20,7 +20,8 @@ Do not regenerate it with a later kernel: it is the record of what the first ker
 * a reduced plan of the main example (cases 1-4, three speeds including the stalling 300 rpm and the
   blade-order resonance, inclinations 3 and 8 deg, eight phases),
 * a few points of each other example,
-* two ``march`` histories of the theory.md 3.5 joint model (dynamic beta; PI speed loop; ice table).
+* two ``march`` histories of the 4-DOF joint model of tests/solver_models.py (dynamic beta; PI speed
+  loop; ice table).
 
 Each plan is stored as its JSON (``ScanPlan.to_dict``), so the test does not depend on how later
 versions choose speeds or time steps.
@@ -147,7 +148,7 @@ def main() -> None:
                 arrays[f"{key}/{f}"] = np.asarray(getattr(r, f))
             arrays[f"{key}/periodicity"] = np.asarray(r.periodicity)
             print(f"{key}: peak {np.max(np.maximum(r.spring_max, -r.spring_min)):.6g} N*m, steps {r.steps}")
-    # march histories of the theory.md 3.5 joint model
+    # march histories of the 4-DOF joint model (tests/solver_models.py)
     sys.path.insert(0, str(HERE.parent / "tests"))
     from solver_models import joint_line
 
