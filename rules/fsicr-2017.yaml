@@ -27,7 +27,7 @@ notes:
     DNV Baltic ice notations: DNV's ice chapters (DNV-CG-0041 Sept 2021; DNV-RU-SHIP Pt.5 Ch.1) are
     expected to transpose the FSICR, so "Ice(1A*)" is treated as FSICR IA Super, "Ice(1A)" as IA,
     "Ice(1B)" as IB and "Ice(1C)" as IC (entry dnv_notation). UNVERIFIED: only the DNV title pages were
-    read (research notes §4); check the DNV text before relying on this mapping.
+    read; check the DNV text before relying on this mapping.
   - >-
     Ice class ID has no design ice thickness in Table 1.16; KR Ch 1 608 gives a separate simplified rule
     for ID (shaft diameter +5 %, blade thickness +8 %). shaftcheck does not analyse ID.
@@ -422,6 +422,37 @@ entries:
       1 < f <= 2.5; the branches are then continuous at f = 1 and f = 2.5.
 
   # ----------------------------------------------------------------------------------------------
+  # blade failure load F_ex
+  f_ex_coefficient:
+    description: "Blade failure load F_ex: coefficient of c*t^2*sigma_ref1/(lever*D - 2r)"
+    clause: "KR Ch 1 605.4 (blade failure load)"
+    status: VERIFIED
+    unit: "kN (with c, t, D, r in m and sigma_ref1 in MPa)"
+    value: 300.0
+    formula: "F_ex = 300*c*t^2*sigma_ref1/(0.8*D - 2*r)   [kN]"
+    note: >-
+      The load that makes the blade yield at its root section, taken at 0.8 R (the lever 0.8*D - 2*r is
+      twice the distance from the root section to 0.8 R). The sub-paragraph number of the clause was not
+      recorded when the transcription was read.
+
+  f_ex_lever_factor:
+    description: "F_ex lever: the load acts at lever*D/2 from the axis (0.8 D - 2 r in the formula)"
+    clause: "KR Ch 1 605.4 (blade failure load)"
+    status: VERIFIED
+    unit: "- (fraction of D)"
+    value: 0.8
+
+  f_ex_reference_stress_weights:
+    description: "Reference stress of the blade material sigma_ref1 = a*sigma_0.2 + b*sigma_u"
+    clause: "KR Ch 1 605.4 (blade failure load)"
+    status: VERIFIED
+    unit: "-"
+    keys: [term]
+    value: {yield: 0.6, uts: 0.4}
+    formula: "sigma_ref1 = 0.6*sigma_0.2 + 0.4*sigma_u"
+
+
+  # ----------------------------------------------------------------------------------------------
   # design of shafts and shafting components
   shaft_yield_safety:
     description: "Safety factor against yielding for extreme operational ice loads (shafts and components)"
@@ -459,7 +490,7 @@ entries:
   # DNV notations (UNVERIFIED transposition)
   dnv_notation:
     description: "FSICR ice class that a DNV Baltic ice notation is taken to correspond to"
-    clause: "research notes §4 (no DNV rule text read)"
+    clause: "no DNV rule text read"
     status: UNVERIFIED
     document: "DNV-CG-0041 Ice strengthening of propulsion machinery (Sept 2021); DNV-RU-SHIP Pt.5 Ch.1"
     edition: "titles only; DNV text not read"
@@ -467,3 +498,105 @@ entries:
     keys: [notation]
     value: {"Ice(1A*)": IA Super, "Ice(1A)": IA, "Ice(1B)": IB, "Ice(1C)": IC}
     note: "Transposition expected, not verified: check the DNV rules before relying on it."
+
+# ------------------------------------------------------------------------------------------------
+# The requirements of FSICR 2017 ch. 6 on the propulsion line, and how shaftcheck answers each
+# (format: rules/README.md, "Requirements"). FSICR 606.4 states one set of safety factors for
+# "shafts and shafting components"; where FSICR gives no method, the UR I3 Rev.2 one is applied and
+# labelled so on the check card.
+requirements:
+  - id: shaft-yield
+    title: "Shafts: safety factor 1.3 against yield under the extreme ice torque Q_peak"
+    clause: "KR Ch 1 606.4"
+    status: VERIFIED
+    applies_to: shaft
+    checks: [fsicr-yield]
+    inputs: [d, material.yield]
+  - id: shaft-fatigue
+    title: "Shafts: safety factor 1.5 for fatigue under the ice torque amplitude Q_Amax"
+    clause: "KR Ch 1 606.4"
+    status: VERIFIED
+    applies_to: shaft
+    checks: [fsicr-fatigue]
+    inputs: [d, material.yield]
+    note: >-
+      FSICR gives no fatigue method; the fatigue strength is the UR I3 Rev.2 estimate for small polished
+      specimens, without size, surface or notch reduction (stated on the check card).
+  - id: shaft-blade-failure
+    title: "Propeller shaft: safety factor 1.0 against yield under the blade failure load F_ex"
+    clause: "KR Ch 1 606.4"
+    status: VERIFIED
+    applies_to: shaft
+    sections: [propeller, stern_tube]
+    checks: [fex-bending]
+    inputs: [d, material.yield, propeller.blade_root]
+    note: >-
+      Bending only, by the UR I3 Rev.2 propeller-shaft formula (FSICR gives none); FSICR asks axial,
+      bending and torsion to be combined where significant.
+  - id: bearings-blade-failure
+    title: "Stern-tube and thrust bearings, seals and flanges: safety factor 1.0 against yield under F_ex"
+    clause: "KR Ch 1 606.4"
+    status: VERIFIED
+    applies_to: line
+    not_evaluated: >-
+      needs the bearing arrangement and the maker's bearing ratings, which the input format does not
+      hold yet; submit the bearing calculation separately (declare it under scope)
+  - id: couplings-connections
+    title: "Shaft connections and flanges: safety factors 1.3 (yield) and 1.5 (fatigue) under the ice torques"
+    clause: "KR Ch 1 606.4"
+    status: VERIFIED
+    applies_to: line
+    not_evaluated: >-
+      needs the connection designs (shrink fits, bolts, flanges, propeller fitting), which the input format
+      does not hold yet; submit them separately (declare them under scope)
+  - id: coupling-peak
+    title: "Elastic couplings: Q_peak < 0.8 T_Kmax (UR I3 Rev.2 criterion; FSICR gives none)"
+    clause: "KR Ch 2 306.5(7) (UR I3 Rev.2, applied under FSICR 606.4)"
+    status: VERIFIED
+    applies_to: coupling
+    checks: [coupling-peak]
+    inputs: [T_Kmax]
+  - id: coupling-fatigue-peak
+    title: "Elastic couplings: 1.5 Q_r(5e4 cycles) < T_Kmax1 (UR I3 Rev.2 criterion)"
+    clause: "KR Ch 2 306.5(7) (UR I3 Rev.2, applied under FSICR 606.4)"
+    status: VERIFIED (garbled)
+    applies_to: coupling
+    checks: [coupling-fatigue-T_Kmax1]
+    inputs: [T_Kmax1]
+  - id: coupling-fatigue-vibratory
+    title: "Elastic couplings: 1.5 Q_A(1e6 cycles) < T_KV (UR I3 Rev.2 criterion)"
+    clause: "KR Ch 2 306.5(7) (UR I3 Rev.2, applied under FSICR 606.4)"
+    status: VERIFIED (garbled)
+    applies_to: coupling
+    checks: [coupling-fatigue-T_KV]
+    inputs: [T_KV]
+  - id: coupling-fatigue-range
+    title: "Elastic couplings: 1.5 Q_A(5e4 cycles) < delta T_Kmax (UR I3 Rev.2 criterion)"
+    clause: "KR Ch 2 306.5(7) (UR I3 Rev.2, applied under FSICR 606.4)"
+    status: VERIFIED (garbled)
+    applies_to: coupling
+    checks: [coupling-fatigue-delta_T_Kmax]
+    inputs: [delta_T_Kmax]
+  - id: clutch-static
+    title: "Clutches: static friction torque >= 1.3 Q_peak (UR I3 Rev.2 criterion)"
+    clause: "KR Ch 2 306 (UR I3 Rev.2, applied under FSICR 606.4)"
+    status: VERIFIED
+    applies_to: clutch
+    checks: [clutch-static-friction]
+    inputs: [static_friction_torque]
+  - id: gear-ice-torque
+    title: "Gears: strength under the ice torques (safety factors 1.3 / 1.5 of 606.4)"
+    clause: "KR Ch 1 606.4"
+    status: VERIFIED
+    applies_to: gear
+    not_evaluated: >-
+      the tooth calculation (ISO 6336) under the ice torque spectrum is the gear maker's; submit it
+      separately (declare it under scope)
+  - id: blade-strength
+    title: "Propeller blades, blade bolts, CP mechanism and hub under the ice loads (606.3)"
+    clause: "KR Ch 1 606.3"
+    status: VERIFIED
+    applies_to: propeller
+    outside_tool: >-
+      blade, bolt, hub and CP-mechanism strength is the propeller maker's calculation; shaftcheck
+      analyses the shaft line (it uses the blade root data only for F_ex)

@@ -372,11 +372,42 @@ entries:
 
   f_b_speed_factor:
     description: "Propeller speed n used in F_b, as a multiple of the nominal MCR free-running speed"
-    clause: "not in the research notes for UR I3; KR Ch 1 605.4 (FSICR) choice by analogy"
+    clause: "not legible in KR Ch 2 305.3; KR Ch 1 605.4 (FSICR) choice by analogy"
     status: UNVERIFIED
     unit: "x n_n"
     keys: [pitch]
     value: {controllable: 1.0, fixed: 0.85}
+
+  # ----------------------------------------------------------------------------------------------
+  # blade failure load F_ex
+  f_ex_coefficient:
+    description: "Blade failure load F_ex: coefficient of c*t^2*sigma_ref1/(lever*D - 2r)"
+    clause: "KR Ch 2 305.3 (blade failure load)"
+    status: VERIFIED
+    unit: "kN (with c, t, D, r in m and sigma_ref1 in MPa)"
+    value: 300.0
+    formula: "F_ex = 300*c*t^2*sigma_ref1/(0.8*D - 2*r)   [kN]; the UR writes 0.3*...*10^3"
+    note: >-
+      The load that makes the blade yield at its root section, taken at 0.8 R (the lever 0.8*D - 2*r is
+      twice the distance from the root section to 0.8 R). The sub-paragraph number of the clause was not
+      recorded when the transcription was read.
+
+  f_ex_lever_factor:
+    description: "F_ex lever: the load acts at lever*D/2 from the axis (0.8 D - 2 r in the formula)"
+    clause: "KR Ch 2 305.3 (blade failure load)"
+    status: VERIFIED
+    unit: "- (fraction of D)"
+    value: 0.8
+
+  f_ex_reference_stress_weights:
+    description: "Reference stress of the blade material sigma_ref1 = a*sigma_0.2 + b*sigma_u"
+    clause: "KR Ch 2 305.3 (blade failure load)"
+    status: VERIFIED
+    unit: "-"
+    keys: [term]
+    value: {yield: 0.6, uts: 0.4}
+    formula: "sigma_ref1 = 0.6*sigma_0.2 + 0.4*sigma_u"
+
 
   # ----------------------------------------------------------------------------------------------
   # shafts (306)
@@ -564,3 +595,131 @@ entries:
     status: VERIFIED
     unit: "-"
     value: 1.0
+
+# ------------------------------------------------------------------------------------------------
+# The requirements of UR I3 Rev.2 (KR Ch 2 306) on the propulsion line, and how shaftcheck answers each
+# (format: rules/README.md, "Requirements").
+requirements:
+  - id: shaft-peak-plain
+    title: "Propeller and intermediate shafts: Q_peak with S = 1.5 against yield in the plain section"
+    clause: "KR Ch 2 306 (propeller shaft (B), intermediate shafts)"
+    status: VERIFIED
+    applies_to: shaft
+    checks: [ur-i3-torsion]
+    inputs: [d, material.yield]
+  - id: shaft-peak-notched
+    title: "Shafts in way of stress concentrations: alpha_t Q_peak with S = 1.0 against yield"
+    clause: "KR Ch 2 306 (propeller shaft (B), intermediate shafts)"
+    status: VERIFIED
+    applies_to: shaft
+    condition: notched
+    checks: [ur-i3-torsion-notched]
+    inputs: [d, material.yield, alpha_t]
+  - id: shaft-fatigue-miner
+    title: "Shafts: fatigue under the Weibull ice torque spectrum, Miner sum with the HCF/LCF safety factors"
+    clause: "KR Ch 2 306 (propeller shaft (C), (D); intermediate shafts)"
+    status: VERIFIED
+    applies_to: shaft
+    not_evaluated: >-
+      shaftcheck does not yet compute the Miner sum over the Weibull torque spectrum (the rule's
+      numbers are in this file: shaft_weibull_shape, miner_min_blocks, shaft_hcf_safety,
+      shaft_lcf_safety); submit the fatigue calculation separately or wait for it
+  - id: shaft-blade-failure
+    title: "Propeller shaft: no yield in bending under the blade failure load F_ex"
+    clause: "KR Ch 2 306 (propeller shaft (A))"
+    status: VERIFIED
+    applies_to: shaft
+    sections: [propeller, stern_tube]
+    checks: [fex-bending]
+    inputs: [d, material.yield, propeller.blade_root]
+  - id: propeller-fitting
+    title: "Propeller fitting: friction capacity at 0 C >= 2.0 Q_peak (keyless)"
+    clause: "KR Ch 2 306 (connections)"
+    status: VERIFIED
+    applies_to: propeller
+    not_evaluated: >-
+      needs the rated friction torque or the push-up data of the fitting, which the input format does not
+      hold yet; submit the fitting calculation separately (declare it under scope)
+  - id: shaft-connections
+    title: "Shaft connections: shrink fits S 1.8, ream-fitted bolts 1.9, pins 1.5, splines 1.5; flange proportions"
+    clause: "KR Ch 2 306 (connections)"
+    status: VERIFIED
+    applies_to: line
+    not_evaluated: >-
+      needs the connection designs, which the input format does not hold yet; submit them separately
+      (declare them under scope)
+  - id: gear-ice-torque
+    title: "Gears: tooth root S 1.5, pitting and scuffing 1.2 (ISO 6336 method B); wheel-shaft connection 1.8 Q_peak"
+    clause: "KR Ch 2 306 (gear transmissions)"
+    status: VERIFIED
+    applies_to: gear
+    not_evaluated: >-
+      the tooth calculation under the ice torque spectrum is the gear maker's; submit it separately
+      (declare it under scope)
+  - id: clutch-static
+    title: "Clutches: static friction torque >= 1.3 Q_peak"
+    clause: "KR Ch 2 306 (clutches)"
+    status: VERIFIED
+    applies_to: clutch
+    checks: [clutch-static-friction]
+    inputs: [static_friction_torque]
+  - id: clutch-dynamic
+    title: "Clutches: dynamic friction torque (2/3 of the static) against the slip torque"
+    clause: "KR Ch 2 306 (clutches)"
+    status: VERIFIED
+    applies_to: clutch
+    not_evaluated: >-
+      the clutch is modelled as a spring that never slips; the slip check under the dynamic friction
+      torque is not made
+  - id: coupling-peak
+    title: "Elastic couplings: Q_peak < 0.8 T_Kmax"
+    clause: "KR Ch 2 306.5(7)"
+    status: VERIFIED
+    applies_to: coupling
+    checks: [coupling-peak]
+    inputs: [T_Kmax]
+  - id: coupling-fatigue-peak
+    title: "Elastic couplings: 1.5 Q_r(5e4 cycles) < T_Kmax1"
+    clause: "KR Ch 2 306.5(7)"
+    status: VERIFIED (garbled)
+    applies_to: coupling
+    checks: [coupling-fatigue-T_Kmax1]
+    inputs: [T_Kmax1]
+  - id: coupling-fatigue-vibratory
+    title: "Elastic couplings: 1.5 Q_A(1e6 cycles) < T_KV"
+    clause: "KR Ch 2 306.5(7)"
+    status: VERIFIED (garbled)
+    applies_to: coupling
+    checks: [coupling-fatigue-T_KV]
+    inputs: [T_KV]
+  - id: coupling-fatigue-range
+    title: "Elastic couplings: 1.5 Q_A(5e4 cycles) < delta T_Kmax"
+    clause: "KR Ch 2 306.5(7)"
+    status: VERIFIED (garbled)
+    applies_to: coupling
+    checks: [coupling-fatigue-delta_T_Kmax]
+    inputs: [delta_T_Kmax]
+  - id: bearings-blade-failure
+    title: "Aft stern-tube bearing and the next bearing under F_ex; rolling bearings L10a >= 40 000 h"
+    clause: "KR Ch 2 306 (bearings)"
+    status: VERIFIED
+    applies_to: line
+    not_evaluated: >-
+      needs the bearing arrangement and ratings, which the input format does not hold yet; submit the
+      bearing calculation separately (declare it under scope)
+  - id: thrust-bearing
+    title: "Thrust bearing: S = 1.0 against the ice thrust T_r and the axial force from F_ex"
+    clause: "KR Ch 2 306 (bearings)"
+    status: VERIFIED
+    applies_to: line
+    not_evaluated: >-
+      needs the thrust bearing rating and the design thrust T_r, which are not computed yet; submit the
+      thrust bearing calculation separately (declare it under scope)
+  - id: blade-strength
+    title: "Propeller blades, blade bolts, CP mechanism and hub under the ice loads"
+    clause: "KR Ch 2 305, 306 (propeller)"
+    status: VERIFIED
+    applies_to: propeller
+    outside_tool: >-
+      blade, bolt, hub and CP-mechanism strength is the propeller maker's calculation; shaftcheck
+      analyses the shaft line (it uses the blade root data only for F_ex)

@@ -226,3 +226,20 @@ entries:
     units: ["-", "-"]
     value: [16.0, 18.0]
     note: "Reconstructed from a garbled line; lambda_c = n_c/n_MCR. For CP propellers check full and zero pitch."
+
+# ------------------------------------------------------------------------------------------------
+# The requirement of UR M68 that shaftcheck checks beside the ice-class rules (format: rules/README.md,
+# "Requirements"). The transient limit tau_t applies to a barred speed range, which the input format
+# does not declare; it is not listed.
+requirements:
+  - id: m68-continuous
+    title: "Propulsion shafts: steady vibratory stress tau_v <= tau_C(lambda) over the speed range"
+    clause: "KR 5-4 202.1(1)"
+    status: VERIFIED
+    applies_to: shaft
+    sections: [intermediate, thrust, propeller, stern_tube]
+    checks: [m68-tau-c]
+    inputs: [d, material.uts]
+    inconclusive_pass: >-
+      the model has no propeller blade-rate excitation (the input format has no field for it yet), so
+      tau_v holds the Cardan-joint and prime-mover orders only; a failure is conclusive, a pass is not

@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from scope_data import TUG_NOT_CHECKED
 from test_reliability_models import SPEC, edit, small_plan
 from typer.testing import CliRunner
 
@@ -434,12 +435,24 @@ def test_ctrl_c_in_a_process_pool_scan_caches_running_units_and_stops_workers(gr
 # the command line: a real SIGINT, an unwritable output directory, a full disk
 
 
-CLI_SPEC = edit(
-    (
-        "speeds: {from: 300 rpm, to: 105 %, step: 15 rpm}",
-        "speeds: {from: 300 rpm, to: 750 rpm, step: 30 rpm}",
-    ),
-    ("inclinations: [5 deg]", "inclinations: [5 deg]\n  phase_step: 60 deg\n  settle_revolutions: 3"),
+# what the reliability spec gives no data for, declared answered elsewhere, so that a complete run of it
+# is compliant (exit 0) and the faults below are seen against that exit code
+SCOPE = """scope:
+  elsewhere:
+""" + "".join(
+    # the main example's open requirements, and F_ex and the joint's peak rating (no blade root, no T_peak)
+    f"    - {{requirement: {r}, by: the test suite}}\n"
+    for r in (*TUG_NOT_CHECKED, "shaft-blade-failure", "cardan-peak")
+)
+CLI_SPEC = (
+    edit(
+        (
+            "speeds: {from: 300 rpm, to: 105 %, step: 15 rpm}",
+            "speeds: {from: 300 rpm, to: 750 rpm, step: 30 rpm}",
+        ),
+        ("inclinations: [5 deg]", "inclinations: [5 deg]\n  phase_step: 60 deg\n  settle_revolutions: 3"),
+    )
+    + SCOPE
 )
 
 
@@ -521,6 +534,7 @@ def cli_spec(tmp_path_factory) -> Path:
         edit(
             ("inclinations: [5 deg]", "inclinations: [5 deg]\n  phase_step: 90 deg\n  settle_revolutions: 2")
         ).replace("step: 15 rpm", "step: 225 rpm")
+        + SCOPE
     )
     return spec
 

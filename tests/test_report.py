@@ -926,3 +926,39 @@ def test_model_notes_print_units_as_the_rest_of_the_dossier(doc, html):
     block = html[html.index("Modelling notes") :]
     block = block[: block.index("</ul>")]
     assert "kg*m^2" not in block and "omega_ref" not in block and "kg·m²" in block
+
+
+def test_verdict_page_lists_every_requirement_and_the_scope_declaration(doc, pdf_text):
+    # the main example as it stands: incomplete, on the cover and on the verdict page, with every
+    # requirement row (one per requirement and component) and the reason of each not-checked one
+    text = " ".join(" ".join(pdf_text).split())
+    assert doc["verdict"]["status"] == "incomplete"
+    n = len(doc["verdict"]["not_checked_ids"])
+    assert f"{n} requirement(s) in scope not checked: the assessment is incomplete" in text
+    assert "Scope of this submission" in text and "The input declares no scope statement" in text
+    assert "missing input: line[3] (elastic coupling).coupling.T_KV" in text
+    assert "blade-strength: Propeller blades" in text and "OUTSIDE SCOPE" in text
+    # a declaration is printed with who answers it and its reference, and its rows say so
+    d = light(doc)
+    d["scope"] = {
+        "statement": "Ice transient of the shaft line; <the bearings> by the yard.",
+        "elsewhere": [
+            {
+                "requirement": "bearings-blade-failure",
+                "components": None,
+                "by": "Yard & Co",
+                "reference": "BC-1",
+            }
+        ],
+    }
+    row = next(r for r in d["requirements"] if r["requirement"] == "bearings-blade-failure")
+    row.update(status="outside scope", reason="declared", answered_by="Yard & Co", reference="BC-1")
+    out = render_html(d, EPOCH)
+    page = _text(out)
+    assert "Ice transient of the shaft line; &lt;the bearings&gt; by the yard." in page
+    assert "bearings-blade-failure : by Yard &amp; Co, BC-1" in page
+    assert "declared; answered by Yard &amp; Co (BC-1)" in page
+    # a document written before requirement rows existed still renders, without the table
+    old = light(doc)
+    del old["requirements"], old["scope"]
+    assert "Requirements of the rule edition" not in render_html(old, EPOCH)

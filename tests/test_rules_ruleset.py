@@ -41,7 +41,7 @@ def test_digest_is_sha256_of_file_and_to_dict_is_json(name: str) -> None:
 
 
 def test_h_ice_tables() -> None:
-    # expected: rules.md §1.1 (KR Ch 1 Table 1.16, KR Ch 2 Table 2.11), VERIFIED
+    # expected: KR Ch 1 Table 1.16, KR Ch 2 Table 2.11 (docs/rules.md provenance table), VERIFIED
     fs = load_ruleset("fsicr-2017")
     expected = {"IA Super": 1.75, "IA": 1.5, "IB": 1.2, "IC": 1.0}
     for cls, h in expected.items():
@@ -91,7 +91,7 @@ def test_integer_and_string_keys_are_the_same_key() -> None:
 
 
 def test_excitation_tables_identical_in_both_rule_sets() -> None:
-    # rules.md §1.3: KR Table 1.21 (FSICR) and Table 2.15 (UR I3) are identical
+    # KR Table 1.21 (FSICR) and Table 2.15 (UR I3) are identical
     fs, ur = load_ruleset("fsicr-2017"), load_ruleset("iacs-ur-i3-rev2")
     for key in ("excitation_cq", "excitation_alpha_i", "excitation_ice_blocks", "q_emax_factor"):
         assert fs.entry(key).value == ur.entry(key).value, key
@@ -100,8 +100,8 @@ def test_excitation_tables_identical_in_both_rule_sets() -> None:
 
 @pytest.mark.parametrize("name", ["fsicr-2017", "iacs-ur-i3-rev2"])
 def test_discrepant_cells_are_flagged_with_both_readings(name: str) -> None:
-    # rules.md §1.7: Z=3 and Z=6 case 1 Cq1 read 0.36 (Table 1.22) vs 0.375 (Table 2.16); Z=4 case 3
-    # Cq1 reads 0.25 vs 0.251. The rule files store both and use the larger (conservative) reading.
+    # docs/rules.md decision 2: Z=3 and Z=6 case 1 Cq1 read 0.36 (Table 1.22) vs 0.375 (Table 2.16);
+    # Z=4 case 3 Cq1 reads 0.25 vs 0.251. The rule files store both and use the larger (conservative) reading.
     rs = load_ruleset(name)
     disc = {(dict(d.where)["blades"], dict(d.where)["case"]): d for _, d in rs.discrepancies()}
     assert set(disc) == {("3", "1"), ("6", "1"), ("4", "3")}
@@ -227,3 +227,98 @@ def test_cache_returns_same_object_and_rereads_changed_file(tmp_path: Path) -> N
 def test_parse_missing_file(tmp_path: Path) -> None:
     with pytest.raises(RulesError, match="cannot read rule file"):
         parse_ruleset(tmp_path / "absent.yaml")
+
+
+_REQ = """requirements:
+  - id: shaft-yield
+    title: "Shafts: yield"
+    clause: "KR Ch 1 606.4"
+    status: VERIFIED
+    applies_to: shaft
+    checks: [fsicr-yield]
+    inputs: [d]
+"""
+
+
+def test_requirements_load_with_their_provenance(tmp_path: Path) -> None:
+    _write(tmp_path, _GOOD.format(name="test-rules") + _REQ)
+    (r,) = load_ruleset("test-rules", tmp_path).requirements
+    assert (r.id, r.applies_to, r.checks, r.inputs, r.ruleset) == (
+        "shaft-yield",
+        "shaft",
+        ("fsicr-yield",),
+        ("d",),
+        "test-rules",
+    )
+
+
+@pytest.mark.parametrize(
+    ("mutation", "message"),
+    [
+        (lambda t: t.replace("    checks: [fsicr-yield]\n", ""), "exactly one of"),
+        (
+            lambda t: t.replace("    checks: [fsicr-yield]\n", "    checks: [x]\n    not_evaluated: why\n"),
+            "exactly one",
+        ),
+        (lambda t: t.replace("applies_to: shaft", "applies_to: bearing"), "applies_to"),
+        (lambda t: t.replace("id: shaft-yield", "id: Shaft Yield"), "id"),
+        (lambda t: t + t.split("requirements:\n")[1], "more than once"),
+        (
+            lambda t: t.replace(
+                "    checks: [fsicr-yield]\n", "    not_evaluated: why\n    inconclusive_pass: x\n"
+            ),
+            "'inconclusive_pass' needs 'checks'",
+        ),
+    ],
+)
+def test_malformed_requirements_raise_rules_error(tmp_path: Path, mutation, message: str) -> None:
+    _write(tmp_path, mutation(_GOOD.format(name="test-rules") + _REQ))
+    with pytest.raises(RulesError, match=message):
+        load_ruleset("test-rules", tmp_path)
+
+
+def test_every_shipped_requirement_is_well_formed() -> None:
+    """Ids unique across what the verdict answers under each ice rule set; the check keys named are the
+    keys the verdict writes; every input path is a field of the spec model it names."""
+    from shaftcheck.rules.ruleset import requirement_ids, requirements_for
+    from shaftcheck.spec import schema
+
+    keys = {
+        "fsicr-yield", "fsicr-fatigue", "fex-bending", "coupling-peak", "coupling-fatigue-T_Kmax1",
+        "coupling-fatigue-T_KV", "coupling-fatigue-delta_T_Kmax", "clutch-static-friction", "ur-i3-torsion",
+        "ur-i3-torsion-notched", "m68-tau-c", "cardan-peak",
+    }  # fmt: skip
+    models = {
+        "shaft": schema.ShaftElement,
+        "coupling": schema.CouplingElement,
+        "clutch": schema.ClutchElement,
+        "gear": schema.GearElement,
+        "cardan": schema.CardanElement,
+        "propeller": schema.Propeller,
+    }
+    for rules in ("fsicr-2017", "iacs-ur-i3-rev2"):
+        ids = requirement_ids(rules)
+        assert len(ids) == len(set(ids)), rules
+        for r in requirements_for(rules):
+            assert set(r.checks) <= keys, r.id
+            for path in r.inputs:
+                head, *rest = path.split(".")
+                model = schema.Propeller if head == "propeller" else models[r.applies_to]
+                names = rest if head == "propeller" else [head, *rest]
+                for n in names:
+                    fields = {a: f for a, f in model.model_fields.items()} | {
+                        f.alias: f for f in model.model_fields.values() if f.alias
+                    }
+                    assert n in fields, (r.id, path)
+                    ann = fields[n].annotation
+                    model = (
+                        next(
+                            (
+                                t
+                                for t in getattr(ann, "__args__", (ann,))
+                                if isinstance(t, type) and issubclass(t, schema.BaseModel)
+                            ),
+                            None,
+                        )
+                        or model
+                    )

@@ -2,7 +2,9 @@
 
 The spec is examples/polar_tug.yaml with a reduced analysis grid (case 1, beta0 5 deg, 600-750 rpm,
 phases every 30 deg, 5 settling revolutions): three grid points, run serially in a few seconds. The
-exit codes are DESIGN §1: 0 compliant, 1 not compliant, 2 bad input, 3 analysis failed.
+exit codes are those of docs/verdict.md: 0 compliant, 1 not compliant, 2 bad input, 3 analysis failed,
+4 incomplete. The specs declare, in their scope, what the example gives no data for (tests/scope_data.py),
+so that a passing run is compliant; one test runs without the declaration and is incomplete.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from pathlib import Path
 import jsonschema
 import pytest
 import yaml
+from scope_data import TUG_NOT_CHECKED, TUG_SCOPE
 from typer.testing import CliRunner
 
 from shaftcheck.cli import app, run_cmds
@@ -32,9 +35,11 @@ ANALYSIS = {
 BASE = yaml.safe_load((examples_dir() / "polar_tug.yaml").read_text(encoding="utf-8"))
 
 
-def spec_file(tmp_path: Path, name: str = "vessel.yaml", edit=None) -> Path:
+def spec_file(tmp_path: Path, name: str = "vessel.yaml", edit=None, scope: bool = True) -> Path:
     d = copy.deepcopy(BASE)
     d["analysis"] = copy.deepcopy(ANALYSIS)
+    if scope:
+        d["scope"] = copy.deepcopy(TUG_SCOPE)
     if edit is not None:
         edit(d)
     p = tmp_path / name
@@ -89,7 +94,8 @@ def test_compliant_run_exit_0_files_and_schema(compliant):
     assert r.exit_code == 0, r.output
     summary = json.loads(r.stdout)
     assert summary["ok"] is True and summary["verdict"] == "compliant" and summary["exit_code"] == 0
-    assert summary["input_sha256"] and len(summary["checks"]) == 10
+    assert summary["input_sha256"] and len(summary["checks"]) == 11
+    assert summary["not_checked"] == [] and summary["requirements"]["outside scope"] == 9
     doc = json.loads((out / "results.json").read_text(encoding="utf-8"))
     jsonschema.Draft202012Validator(SCHEMA).validate(doc)
     assert doc["verdict"]["status"] == "compliant" and doc["verdict"]["quick"] is False
@@ -98,16 +104,49 @@ def test_compliant_run_exit_0_files_and_schema(compliant):
     # the worst point of every torque check is a real grid point of the scan
     rpm = doc["scan"]["grid"]["rpm"]
     for c in doc["checks"]:
-        assert c["worst"]["speed_rpm"] in rpm
+        if c["id"] != "propeller shaft/fex-bending":  # a static load: no grid point
+            assert c["worst"]["speed_rpm"] in rpm
     # the recomputed worst-case history reproduces the scan peak (same code, same state)
     assert doc["post"]["convergence"]["history_vs_scan_max_relative"] < 1e-9
     # default cache under --out
     assert (out / ".cache").is_dir()
     root = ET.parse(out / "junit.xml").getroot()
-    assert root.get("tests") == "10" and root.get("failures") == "0"
+    # 11 checks, and 11 requirement rows no check answers: 9 declared outside the scope, blade strength
+    # outside by its nature... (10 outside scope) and the clutch and gear rows not applicable
+    rows = [r for r in doc["requirements"] if r["status"] not in ("pass", "fail")]
+    assert {r["status"] for r in rows} == {"outside scope", "not applicable"}
+    assert root.get("tests") == str(11 + len(rows)) and root.get("failures") == "0"
+    assert root.get("errors") == "0" and root.get("skipped") == str(len(rows))
     names = {(c.get("classname"), c.get("name")) for c in root.iter("testcase")}
     assert ("propeller shaft", "shaft shear stress for Q_peak (yield)") in names
     assert summary["dossier_note"] is None  # no pdf/html requested
+
+
+def test_incomplete_run_exit_4_names_what_is_not_checked(tmp_path):
+    # the same spec without the scope declaration: every check passes, but seven requirements (eight rows)
+    # are not checked, so the verdict is incomplete, exit 4, on the terminal, in --json and in JUnit
+    out = tmp_path / "out"
+    spec = spec_file(tmp_path, scope=False)
+    r = run("run", spec, "--out", out, "--executor", "serial", "--format", "json,junit", "--no-cache")
+    assert r.exit_code == 4, r.output
+    text = " ".join(r.stdout.split())
+    assert (
+        "INCOMPLETE (exit 4): incomplete: all 11 check(s) made pass, but 8 applicable requirement(s)" in text
+    )
+    assert "requirements not checked (the verdict is incomplete)" in r.stdout
+    assert "coupling-fatigue-vibratory" in r.stdout and "missing input" in r.stdout
+    doc = json.loads((out / "results.json").read_text(encoding="utf-8"))
+    jsonschema.Draft202012Validator(SCHEMA).validate(doc)
+    v = doc["verdict"]
+    assert v["status"] == "incomplete" and v["exit_code"] == 4 and v["failed"] == 0
+    assert {i.split("/")[0] for i in v["not_checked_ids"]} == set(TUG_NOT_CHECKED)
+    root = ET.parse(out / "junit.xml").getroot()
+    errors = [e for e in root.iter("error") if e.get("type") == "not checked"]
+    assert len(errors) == 8 and root.get("errors") == "8" and root.get("failures") == "0"
+    r = run("run", spec, "--out", out, "--executor", "serial", "--format", "json", "--json", "--no-cache")
+    summary = json.loads(r.stdout)
+    assert r.exit_code == 4 and summary["ok"] is False and summary["verdict"] == "incomplete"
+    assert {n["id"].split("/")[0] for n in summary["not_checked"]} == set(TUG_NOT_CHECKED)
 
 
 def test_small_coupling_rating_exit_1(small_coupling):
@@ -192,7 +231,11 @@ def test_analysis_failed_exit_3(tmp_path):
     assert len(doc["scan"]["failures"]) == n_units and "post" not in doc
     assert all(f["kind"] == "InclinationRangeError" for f in doc["scan"]["failures"])
     root = ET.parse(out / "junit.xml").getroot()
-    assert root.get("errors") == str(n_units) and root.get("tests") == "1"
+    # nothing ran: no check, every requirement row that needs the analysis is not checked (an error each)
+    rows = doc["requirements"]
+    unchecked = [r for r in rows if r["status"] == "not checked"]
+    assert not doc["checks"] and not any(r["status"] in ("pass", "fail") for r in rows)
+    assert root.get("errors") == str(n_units + len(unchecked)) and root.get("tests") == str(1 + len(rows))
 
 
 def test_quick_run_says_so(tmp_path):

@@ -649,3 +649,44 @@ def test_implausible_dimensions_are_errors_at_their_field(old: str, new: str, pa
     assert hits and any(words in e.message for e in hits), [e.format() for e in errors]
     line = next(i for i, ln in enumerate(text.splitlines(), 1) if new in ln)
     assert hits[0].line == line and hits[0].col == text.splitlines()[line - 1].index(new.split(": ")[1]) + 1
+
+
+def test_scope_declaration_is_read_and_its_requirements_and_components_are_checked() -> None:
+    ok = BASE + (
+        "scope:\n"
+        "  statement: the ice transient of the shaft line\n"
+        "  elsewhere:\n"
+        "    - {requirement: bearings-blade-failure, by: shipyard, reference: BC-101 rev. B}\n"
+        "    - {requirement: cardan-fatigue, by: joint maker, components: [coupling secondary]}\n"
+    )
+    spec, issues = validate_text(ok, "vessel.yaml")
+    assert spec is not None, issues
+    assert spec.scope.statement == "the ice transient of the shaft line"
+    assert next((e.requirement, e.by, e.reference) for e in spec.scope.elsewhere) == (
+        "bearings-blade-failure",
+        "shipyard",
+        "BC-101 rev. B",
+    )
+    # a declaration without who answers it is a field error, located
+    missing_by = BASE + "scope:\n  elsewhere:\n    - {requirement: shaft-yield}\n"
+    n = len(BASE.splitlines())
+    assert [(e.path, e.line, e.col) for e in errors_of(missing_by)] == [("scope.elsewhere.0.by", n + 3, 7)]
+    # an unknown requirement (with a did-you-mean), an unknown component, the same requirement twice
+    # (a declaration without components covers them all): every one located at its field
+    bad = BASE + (
+        "scope:\n"
+        "  elsewhere:\n"
+        "    - {requirement: bearings-blade-failur, by: shipyard}\n"
+        "    - {requirement: cardan-fatigue, by: maker, components: [UJ9]}\n"
+        "    - {requirement: cardan-fatigue, by: maker}\n"
+    )
+    errors = errors_of(bad)
+    assert [(e.path, e.line) for e in errors] == [
+        ("scope.elsewhere.0.requirement", n + 3),
+        ("scope.elsewhere.1.components.0", n + 4),
+        ("scope.elsewhere.2.requirement", n + 5),
+    ]
+    msgs = {e.path: e.message for e in errors}
+    assert "did you mean 'bearings-blade-failure'" in msgs["scope.elsewhere.0.requirement"]
+    assert "'UJ9' is not the name of a line element" in msgs["scope.elsewhere.1.components.0"]
+    assert "already declared by scope.elsewhere[1]" in msgs["scope.elsewhere.2.requirement"]

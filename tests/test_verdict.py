@@ -2,8 +2,8 @@
 stall and failure handling, the no-resonance estimate, JUnit, the results schema and diff.
 
 The scans here are built from hand-made envelopes (no solver run), so every expected number is a closed
-form of the envelope values and the rule formulas of rules.md §2 (UR I3 Rev.2 306 / FSICR 2017 606.4) and
-§3 (UR M68), evaluated by hand in the comments.
+form of the envelope values and the rule formulas of docs/verdict.md §2 (UR I3 Rev.2 306 / FSICR 2017
+606.4) and §6 (UR M68), evaluated by hand in the comments.
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ import jsonschema
 import numpy as np
 import pytest
 import yaml
+from scope_data import TUG_NOT_CHECKED, TUG_SCOPE
 
 from shaftcheck.model import build_model
 from shaftcheck.pipeline import make_plan
@@ -133,6 +134,12 @@ def tug():
     return model_of(example("polar_tug.yaml"))
 
 
+@pytest.fixture(scope="module")
+def tug_scoped():
+    """The main example with every requirement it cannot answer declared as answered elsewhere."""
+    return model_of({**example("polar_tug.yaml"), "scope": TUG_SCOPE})
+
+
 def by_id(ev) -> dict:
     return {c["id"]: c for c in ev.checks}
 
@@ -153,6 +160,7 @@ def test_tug_checks_against_hand_computation(tug):
         "UJ1/cardan-peak",
         "UJ2/cardan-peak",
         "propeller shaft/m68-tau-c",
+        "propeller shaft/fex-bending",
     }
     # FSICR 2017 606.4 (our reading, docs/rules.md decision 9): tau = 16 Q / (pi d^3) against
     # sigma_y/sqrt(3)/1.3; propeller shaft d = 150 mm, yield 650 MPa, Q_peak = 42 kN*m:
@@ -186,15 +194,29 @@ def test_tug_checks_against_hand_computation(tug):
     w = y["worst"]
     assert w["case"] == plan.cases[WORST[0]].case and w["phase_deg"] == plan.phases_deg[WORST[3]]
     assert w["speed_rpm"] == plan.speeds[WORST[1]].rpm and w["beta0_deg"] == pytest.approx(5.0)
-    assert ev.verdict["status"] == "compliant" and ev.exit_code == 0
+    # blade failure load (FSICR 2017 605.4): c = 0.30 m, t = 0.055 m, r = 0.20 m, D = 1.2 m, NAB 245/590 MPa:
+    # sigma_ref1 = 0.6*245 + 0.4*590 = 383 MPa; F_ex = 300*0.30*0.055^2*383/(0.8*1.2 - 2*0.20) = 186.20 kN.
+    # Propeller shaft in bending (UR I3 Rev.2 306 formula, used under FSICR 606.4 with S = 1.0):
+    # d_p = 160*cbrt(186.20*1.2/650) = 160*0.70051 = 112.08 mm <= 150 mm
+    fex = c["propeller shaft/fex-bending"]
+    f_ex_kn = 300 * 0.30 * 0.055**2 * (0.6 * 245 + 0.4 * 590) / (0.8 * 1.2 - 2 * 0.20)
+    assert fex["details"]["F_ex"] == pytest.approx(f_ex_kn * 1e3, rel=1e-12)
+    assert fex["details"]["F_ex"] == pytest.approx(186.20e3, rel=1e-4)
+    assert fex["demand"] == pytest.approx(0.160 * (f_ex_kn * 1.2 / 650) ** (1 / 3), rel=1e-9)
+    assert fex["demand"] == pytest.approx(0.11208, rel=1e-4) and fex["capacity"] == 0.15 and fex["passed"]
+    assert "FSICR 2017 606.4" in fex["note"] and fex["worst"] is None
+    # every check made passes, but the example gives no data for several requirements: incomplete
+    assert ev.verdict["status"] == "incomplete" and ev.exit_code == 4
+    assert {i.split("/")[0] for i in ev.verdict["not_checked_ids"]} == set(TUG_NOT_CHECKED)
 
 
 def test_m68_steady_vibratory_stress(tug):
     spec, line, plan = tug
     scan = synthetic_scan(plan, line, TUG_PEAKS, vib_amp=500.0)
     m = by_id(evaluate(spec, line, plan, scan))["propeller shaft/m68-tau-c"]
-    # UR M68 (rules.md §3): amplitude 500 N*m -> tau = 16*500/(pi*0.15^3) = 0.7545 MPa; sigma_B = 900 MPa
-    # capped at 600 (propeller shaft); C_D = 0.35 + 0.93*150^-0.2 = 0.69140; C_K = 0.55 (spec);
+    # UR M68 (docs/verdict.md §6): amplitude 500 N*m -> tau = 16*500/(pi*0.15^3) = 0.7545 MPa;
+    # sigma_B = 900 MPa capped at 600 (propeller shaft); C_D = 0.35 + 0.93*150^-0.2 = 0.69140;
+    # C_K = 0.55 (spec);
     # scanned speeds 600, 696, 750 rpm -> lambda 0.8, 0.928, 1.0: the smallest tau_C is the flat branch
     # tau_C = (600 + 160)/18 * 0.55 * 0.69140 * 1.38 = 22.157 MPa
     c_d = 0.35 + 0.93 * 150**-0.2
@@ -254,7 +276,8 @@ def test_polar_shaft_required_diameter_pass_and_fail():
         },
     )
     ok = by_id(evaluate(spec, line, plan, synthetic_scan(plan, line, peaks)))["propeller shaft/ur-i3-torsion"]
-    # UR I3 Rev.2 306 (rules.md §2.2), plain solid shaft: d = 210*cbrt(Q_peak[kN*m]*1.5/sigma_0.2[MPa]) mm
+    # UR I3 Rev.2 306 (docs/verdict.md §2.1), plain solid shaft:
+    # d = 210*cbrt(Q_peak[kN*m]*1.5/sigma_0.2[MPa]) mm
     # = 210*cbrt(1500*1.5/600) = 210*1.553616 = 326.26 mm <= 480 mm
     assert ok["demand"] == pytest.approx(0.21 * (1500 * 1.5 / 600) ** (1 / 3), rel=1e-12)
     assert ok["demand"] == pytest.approx(0.32626, rel=1e-4)
@@ -336,8 +359,8 @@ def test_clutch_check():
     assert c["component_kind"] == "clutch" and c["clause"] == "KR Ch 2 306"
 
 
-def test_stall_is_a_notice_not_a_failure(tug):
-    spec, line, plan = tug
+def test_stall_is_a_notice_not_a_failure(tug_scoped):
+    spec, line, plan = tug_scoped
     scan = synthetic_scan(plan, line, TUG_PEAKS, stalled={(1, 0, 0)})
     ev = evaluate(spec, line, plan, scan)
     assert ev.verdict["status"] == "compliant" and ev.verdict["stalled_sequences"] == len(plan.phases_deg)
@@ -361,7 +384,7 @@ def test_failed_grid_point_is_analysis_failed(tug):
     assert ev.verdict["status"] == "analysis failed" and ev.exit_code == 3
     assert ev.verdict["analysis_failures"] == 1
     assert any(n["kind"] == "analysis" and n["severity"] == "error" for n in ev.verdict["notices"])
-    assert len(ev.checks) == 10  # still evaluated over the points that ran
+    assert len(ev.checks) == 11  # still evaluated over the points that ran
 
 
 def test_nothing_checkable_is_not_compliant():
@@ -437,17 +460,26 @@ def test_results_document_schema_junit_and_roundtrip(tug, tmp_path):
     (tmp_path / "scan.json").write_text(json.dumps({"schema": "shaftcheck.scan/1"}))
     with pytest.raises(ResultsError, match="not a shaftcheck results document"):
         load_results(tmp_path / "scan.json")
-    # JUnit: one test case per check plus one for the failed grid points
+    # JUnit: one test case per check, one per requirement row that no check answers (an error when not
+    # checked, skipped when not applicable or outside the scope), one for the failed grid points
     xml = junit_xml(doc)
     assert xml == junit_xml(doc)  # deterministic
     root = ET.fromstring(xml)
     cases = root.findall("./testsuite/testcase")
-    assert len(cases) == len(doc["checks"]) + 1 and root.get("errors") == "1"
-    assert {c.get("classname") for c in cases} >= {"propeller shaft", "UJ1", "analysis"}
+    unanswered = [r for r in doc["requirements"] if r["status"] not in ("pass", "fail")]
+    n_unchecked = sum(1 for r in unanswered if r["status"] == "not checked")
+    assert len(cases) == len(doc["checks"]) + len(unanswered) + 1
+    assert root.get("errors") == str(1 + n_unchecked) and n_unchecked == 8
+    assert root.get("skipped") == str(len(unanswered) - n_unchecked)
+    assert {c.get("classname") for c in cases} >= {"propeller shaft", "UJ1", "analysis", "line"}
+    errors = [e for e in root.iter("error") if e.get("type") == "not checked"]
+    assert len(errors) == 8
+    tkv = next(e for e in errors if "T_KV" in e.get("message"))
+    assert tkv.get("message") == "NOT CHECKED: missing input: line[3] (elastic coupling).coupling.T_KV"
 
 
-def test_junit_failure_message_and_diff_flip(tug):
-    spec, line, plan = tug
+def test_junit_failure_message_and_diff_flip(tug_scoped):
+    spec, line, plan = tug_scoped
     good = build_results(spec, line, plan, synthetic_scan(plan, line, TUG_PEAKS))
     worse = build_results(
         spec, line, plan, synthetic_scan(plan, line, {**TUG_PEAKS, "elastic coupling": 61e3})
@@ -511,3 +543,147 @@ def test_coupling_fatigue_ratings_not_given_are_said_not_skipped(tug):
     msgs2 = [n["message"] for n in ev2.verdict["notices"] if n["kind"] == "unchecked"]
     assert any("no T_Kmax1, delta_T_Kmax given, the fatigue checks" in m for m in msgs2), msgs2
     assert "n_ice" in by_id(ev2)["elastic coupling/coupling-fatigue-T_KV"]["details"]
+
+
+# --------------------------------------------------------------------------------------------------
+# requirements: every requirement once per component, with one status; the verdict follows them
+
+
+def rows_by_id(ev) -> dict:
+    return {r["id"]: r for r in ev.requirements}
+
+
+def test_every_requirement_of_the_tug_has_one_status_and_the_reasons_name_the_inputs(tug):
+    spec, line, plan = tug
+    ev = evaluate(spec, line, plan, synthetic_scan(plan, line, TUG_PEAKS, vib_amp=500.0))
+    rows = rows_by_id(ev)
+    assert len(rows) == len(ev.requirements)  # each (requirement, component) once
+    status = {k: r["status"] for k, r in rows.items()}
+    # the three shafts under both FSICR 606.4 factors; F_ex on the propeller shaft only
+    for shaft in ("motor shaft", "cardan tube", "propeller shaft"):
+        assert status[f"shaft-yield/{shaft}"] == status[f"shaft-fatigue/{shaft}"] == "pass"
+    assert status["shaft-blade-failure/propeller shaft"] == "pass"
+    assert "shaft-blade-failure/motor shaft" not in rows
+    # ratings not given: not checked, by field path (the element's index and name, as the loader prints)
+    assert rows["coupling-fatigue-vibratory/elastic coupling"]["missing"] == [
+        "line[3] (elastic coupling).coupling.T_KV"
+    ]
+    assert status["coupling-peak/elastic coupling"] == "pass"
+    # nothing of the kind in the line: not applicable, with the reason
+    assert status["clutch-static"] == status["gear-ice-torque"] == "not applicable"
+    assert rows["clutch-static"]["reason"] == "the line has no clutch"
+    # not evaluated by shaftcheck, and blade strength by its nature outside
+    assert rows["bearings-blade-failure"]["reason"].startswith("not evaluated by shaftcheck")
+    assert status["blade-strength/propeller"] == "outside scope"
+    # UR M68 passes without the propeller's blade-rate excitation, which cannot settle it
+    m68 = rows["m68-continuous/propeller shaft"]
+    assert m68["status"] == "not checked" and "blade-rate" in m68["reason"]
+    assert m68["checks"] == ["propeller shaft/m68-tau-c"] and by_id(ev)["propeller shaft/m68-tau-c"]["passed"]
+    # maker's data for the joints: the peak check made, the fatigue data not compared
+    assert status["cardan-peak/UJ1"] == "pass" and not rows["cardan-peak/UJ1"]["class_rule"]
+    assert status["cardan-fatigue/UJ2"] == "not checked"
+    # the verdict follows: incomplete, exit 4, with the counts
+    assert ev.verdict["status"] == "incomplete" and ev.exit_code == 4
+    assert ev.verdict["requirements"] == {
+        "pass": 10,
+        "fail": 0,
+        "not applicable": 2,
+        "not checked": 8,
+        "outside scope": 1,
+    }
+    assert "8 applicable requirement(s) in scope are not checked" in ev.verdict["summary"]
+
+
+def test_every_check_answers_a_requirement_on_every_example():
+    """No check record is left outside the requirement rows (the catalogue names every check key)."""
+    cases = {
+        "polar_tug.yaml": (None, TUG_PEAKS),
+        "baltic_diesel_geared.yaml": (None, None),
+        "pc5_ducted.yaml": ({"speeds": {"from": "120 rpm", "to": "150 rpm", "step": "30 rpm"}}, None),
+    }
+    for name, (analysis, peaks) in cases.items():
+        spec, line, plan = model_of(example(name), {**SMALL_ANALYSIS, **(analysis or {})})
+        peaks = peaks or {s.name: 1e3 for s in line.springs}
+        ev = evaluate(spec, line, plan, synthetic_scan(plan, line, peaks, vib_amp=10.0))
+        answered = {c for r in ev.requirements for c in r["checks"]}
+        assert answered == {c["id"] for c in ev.checks}, name
+        for r in ev.requirements:
+            assert r["status"] in ("pass", "fail", "not applicable", "not checked", "outside scope")
+            if r["status"] not in ("pass", "fail"):
+                assert r["reason"], (name, r["id"])
+
+
+def test_scope_declaration_makes_the_tug_compliant_and_never_hides_a_failure(tug_scoped):
+    spec, line, plan = tug_scoped
+    ev = evaluate(spec, line, plan, synthetic_scan(plan, line, TUG_PEAKS, vib_amp=500.0))
+    rows = rows_by_id(ev)
+    assert ev.verdict["status"] == "compliant" and ev.exit_code == 0
+    assert ev.verdict["not_checked_ids"] == []
+    t = rows["coupling-fatigue-vibratory/elastic coupling"]
+    assert t["status"] == "outside scope" and t["answered_by"] == "the test suite"
+    assert t["reference"] == "test declaration 4"
+    # a check made here that fails stays a failure, whatever the declaration says (UR M68 with a large
+    # steady amplitude: tau = 16*30e3/(pi*0.15^3) = 45.3 MPa > tau_C 22.2 MPa)
+    ev2 = evaluate(spec, line, plan, synthetic_scan(plan, line, TUG_PEAKS, vib_amp=30e3))
+    m68 = rows_by_id(ev2)["m68-continuous/propeller shaft"]
+    assert m68["status"] == "fail" and "declared answered elsewhere" in m68["reason"]
+    assert ev2.verdict["status"] == "not compliant" and ev2.exit_code == 1
+
+
+def test_m68_failure_is_conclusive_without_the_blade_rate_excitation(tug):
+    spec, line, plan = tug
+    ev = evaluate(spec, line, plan, synthetic_scan(plan, line, TUG_PEAKS, vib_amp=30e3))
+    assert rows_by_id(ev)["m68-continuous/propeller shaft"]["status"] == "fail"
+    assert ev.verdict["status"] == "not compliant"
+    assert "besides, 8 requirement(s) not checked" not in ev.verdict["summary"]  # M68 now answered
+    assert "besides, 7 requirement(s) not checked" in ev.verdict["summary"]
+
+
+def test_notched_requirement_applies_only_where_alpha_t_is_declared():
+    d = example("pc5_ducted.yaml")
+    item(d, "propeller shaft")["alpha_t"] = 1.2
+    peaks = {
+        "motor shaft": 1.2e6,
+        "thrust shaft": 1.3e6,
+        "intermediate shaft": 1.4e6,
+        "propeller shaft": 1.5e6,
+    }
+    speeds = {"from": "120 rpm", "to": "150 rpm", "step": "30 rpm"}
+    spec, line, plan = model_of(d, {**SMALL_ANALYSIS, "speeds": speeds, "inclinations": None})
+    rows = rows_by_id(evaluate(spec, line, plan, synthetic_scan(plan, line, peaks)))
+    assert rows["shaft-peak-notched/propeller shaft"]["status"] == "pass"
+    assert rows["shaft-peak-notched/propeller shaft"]["checks"] == ["propeller shaft/ur-i3-torsion-notched"]
+    motor = rows["shaft-peak-notched/motor shaft"]
+    assert motor["status"] == "not applicable" and motor["reason"].startswith("alpha_t = 1")
+    # UR I3 Rev.2's Miner fatigue is listed, and said not to be evaluated
+    assert rows["shaft-fatigue-miner/propeller shaft"]["status"] == "not checked"
+    assert "Miner" in rows["shaft-fatigue-miner/propeller shaft"]["reason"]
+
+
+def test_missing_blade_root_is_named():
+    d = example("polar_tug.yaml")
+    del d["propeller"]["blade_root"]
+    spec, line, plan = model_of(d)
+    ev = evaluate(spec, line, plan, synthetic_scan(plan, line, TUG_PEAKS))
+    row = rows_by_id(ev)["shaft-blade-failure/propeller shaft"]
+    assert row["status"] == "not checked" and row["missing"] == ["propeller.blade_root"]
+    assert "propeller shaft/fex-bending" not in by_id(ev)
+
+
+def test_diff_shows_requirement_changes_and_lost_coverage_is_a_regression(tug):
+    spec, line, plan = tug
+    scan = synthetic_scan(plan, line, TUG_PEAKS)
+    without = build_results(spec, line, plan, scan)
+    d = example("polar_tug.yaml")
+    item(d, "elastic coupling")["T_KV"] = "20 kN*m"
+    spec2, line2, plan2 = model_of(d)
+    rated = build_results(spec2, line2, plan2, synthetic_scan(plan2, line2, TUG_PEAKS))
+    gained = diff_results(without, rated)
+    (row,) = gained["requirements"]
+    assert row["id"] == "coupling-fatigue-vibratory/elastic coupling"
+    assert (row["old"], row["new"], row["coverage_lost"]) == ("not checked", "pass", False)
+    assert gained["exit_code"] == 0 and gained["added"] == ["elastic coupling/coupling-fatigue-T_KV"]
+    lost = diff_results(rated, without)
+    (row,) = lost["requirements"]
+    assert (row["old"], row["new"], row["coverage_lost"]) == ("pass", "not checked", True)
+    assert "T_KV" in row["reason"] and lost["regressions"] == 1 and lost["exit_code"] == 1

@@ -23,12 +23,13 @@ from shaftcheck.errors import AnalysisError, ModelError, RulesError, SpecError
 
 
 class Exit(IntEnum):
-    """Exit codes of every command (DESIGN §1)."""
+    """Exit codes of every command (docs/verdict.md, "The verdict and the exit code")."""
 
     OK = 0  # compliant / success
     NOT_COMPLIANT = 1
     BAD_INPUT = 2
     ANALYSIS_FAILED = 3
+    INCOMPLETE = 4  # every check made passes, but a requirement in scope is not checked
 
 
 console = Console(stderr=True)  # human-readable output goes to stderr when --json owns stdout

@@ -1,4 +1,5 @@
-"""Commands ``shaftcheck rules``, ``shaftcheck rules show NAME`` and ``shaftcheck excitation FILE``.
+"""Commands ``shaftcheck rules``, ``shaftcheck rules show NAME``, ``shaftcheck rules requirements NAME``
+and ``shaftcheck excitation FILE``.
 
 Thin: parse, call :mod:`shaftcheck.rules` / :mod:`shaftcheck.excitation`, print (rich tables, or JSON
 on stdout with ``--json``), exit with the codes of :class:`shaftcheck.cli.common.Exit`.
@@ -162,6 +163,55 @@ def rules_show(
                 highlight=False,
                 markup=False,
             )
+
+
+@rules_app.command("requirements")
+def rules_requirements(
+    name: Annotated[
+        str, typer.Argument(help="Ice-class rule set of the vessel: fsicr-2017 or iacs-ur-i3-rev2.")
+    ],
+    as_json: JsonOpt = False,
+) -> None:
+    """List every requirement the verdict answers for a vessel under NAME (with UR M68 and the Cardan
+    joints' maker's data): its id (for the spec's scope.elsewhere), clause, what it applies to and how
+    shaftcheck answers it."""
+    from dataclasses import asdict
+
+    from shaftcheck.verdict.requirements import requirements_catalogue
+
+    if name not in ("fsicr-2017", "iacs-ur-i3-rev2"):
+        common.fail(
+            f"{name!r} is not an ice-class rule set (fsicr-2017 or iacs-ur-i3-rev2)",
+            common.Exit.BAD_INPUT,
+            as_json,
+        )
+    try:
+        reqs = requirements_catalogue(name)
+    except ShaftcheckError as exc:
+        common.handle_errors(exc, as_json)
+    if as_json:
+        common.print_json({"ok": True, "rules": name, "requirements": [asdict(r) for r in reqs]})
+        return
+    table = Table(title=f"Requirements answered for a vessel under {name}", show_lines=True)
+    table.add_column("id", no_wrap=True)
+    for col in ("requirement", "rule set, clause", "applies to", "how shaftcheck answers it"):
+        table.add_column(col, overflow="fold")
+    for r in reqs:
+        applies = r.applies_to + (f" ({', '.join(r.sections)} sections)" if r.sections else "")
+        if r.condition == "notched":
+            applies += ", alpha_t > 1"
+        if r.checks:
+            how = "checks " + ", ".join(r.checks)
+            if r.inputs:
+                how += "; needs " + ", ".join(r.inputs)
+            if r.inconclusive_pass:
+                how += f"; a pass is not conclusive: {r.inconclusive_pass}"
+        elif r.outside_tool:
+            how = f"outside shaftcheck: {r.outside_tool}"
+        else:
+            how = f"not evaluated: {r.not_evaluated}"
+        table.add_row(*(escape(x) for x in (r.id, r.title, f"{r.ruleset} {r.clause}", applies, how)))
+    common.stdout_console.print(table)
 
 
 # --------------------------------------------------------------------------------------------------

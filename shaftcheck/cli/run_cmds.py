@@ -1,10 +1,12 @@
 """``shaftcheck run`` (the whole analysis: scan, checks, results.json, junit.xml, dossier) and
 ``shaftcheck diff`` (compare two results documents).
 
-Exit codes of ``run`` (DESIGN §1): 0 compliant, 1 not compliant, 2 bad input (also an output directory
-that cannot be written, found before any work), 3 analysis failed (also a run stopped by Ctrl-C at any
-stage, and results that could not be written after the scan, e.g. a full disk).
-``diff`` exits 1 when a check turns from pass to fail, 2 when a file is not a results document, else 0.
+Exit codes of ``run`` (docs/verdict.md): 0 compliant, 1 not compliant, 2 bad input (also an output
+directory that cannot be written, found before any work), 3 analysis failed (also a run stopped by Ctrl-C
+at any stage, and results that could not be written after the scan, e.g. a full disk), 4 incomplete
+(every check made passes, but a requirement in scope is not checked).
+``diff`` exits 1 when a check turns from pass to fail or a requirement that was answered is no longer
+checked, 2 when a file is not a results document, else 0.
 """
 
 from __future__ import annotations
@@ -130,6 +132,19 @@ def _summary_table(doc: dict[str, Any]) -> Table:
     return table
 
 
+def _unchecked_table(doc: dict[str, Any]) -> Table | None:
+    """The requirements in scope that were not checked (why, and the missing fields), or None."""
+    rows = [r for r in doc.get("requirements", []) if r.get("status") == "not checked"]
+    if not rows:
+        return None
+    table = Table(title="requirements not checked (the verdict is incomplete)", title_justify="left")
+    for col in ("requirement", "component", "clause", "why"):
+        table.add_column(col)
+    for r in rows:
+        table.add_row(r["requirement"], r.get("component") or "(line)", r["clause"], r.get("reason") or "")
+    return table
+
+
 def _json_summary(
     doc: dict[str, Any], file: Path, out: Path, written: list[str], extra: dict[str, Any]
 ) -> dict[str, Any]:
@@ -162,6 +177,12 @@ def _json_summary(
         "written": written,
         "quick": v["quick"],
         "checks": [{k: c.get(k) for k in keys} for c in doc["checks"]],
+        "requirements": v.get("requirements"),
+        "not_checked": [
+            {k: r.get(k) for k in ("id", "title", "clause", "reason", "missing")}
+            for r in doc.get("requirements", [])
+            if r.get("status") == "not checked"
+        ],
         "notices": v["notices"],
         "shortcut_applicable": doc["rule_loads"]["shortcut"]["applicable"],
         "run": doc["scan"]["run"],
@@ -473,7 +494,8 @@ def run_command(
     """Run the rule ice analysis of FILE: scan, checks, results.json, junit.xml and the dossier.
 
     Exit code 0 compliant, 1 not compliant, 2 bad input, 3 analysis failed (also: stopped by Ctrl-C,
-    or the results could not be written).
+    or the results could not be written), 4 incomplete (every check made passes, but a requirement in
+    scope is not checked).
     """
     fmts = _parse_formats(formats, as_json)
     if executor is not None and executor not in EXECUTORS:
@@ -605,6 +627,9 @@ def _run(
     sout = _out_console()
     if not quiet or code:
         sout.print(_summary_table(doc))
+        unchecked = _unchecked_table(doc)
+        if unchecked is not None:
+            sout.print(unchecked)
     for n in v["notices"]:
         if n["kind"] == "stall":
             sout.print(Panel(n["message"], title="propeller stall", border_style="yellow"))
@@ -620,7 +645,7 @@ def _run(
             markup=False,
             highlight=False,
         )
-    style = {0: "bold green", 1: "bold red", 3: "bold red"}.get(code, "bold")
+    style = {0: "bold green", 1: "bold red", 3: "bold red", 4: "bold yellow"}.get(code, "bold")
     sout.print(f"[{style}]{v['status'].upper()}[/] (exit {code}): {v['summary']}", highlight=False)
     raise typer.Exit(code)
 
@@ -647,9 +672,10 @@ def diff_command(
     new: Annotated[Path, typer.Argument(help="results.json of the changed design")],
     as_json: Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")] = False,
 ) -> None:
-    """Changed demands and margins and verdict flips between two results.json files.
+    """Changed demands and margins, verdict flips and requirement statuses between two results.json files.
 
-    Exit code 1 when a check turns from pass to fail, 2 when a file is not a results document, else 0.
+    Exit code 1 when a check turns from pass to fail or a requirement that was answered is no longer
+    checked, 2 when a file is not a results document, else 0.
     """
     from shaftcheck.verdict import ResultsError, diff_results, load_results
     from shaftcheck.verdict.text import format_margin, format_quantity
@@ -708,7 +734,19 @@ def diff_command(
     for k in ("added", "removed"):
         if d[k]:
             out.print(f"{k}: " + ", ".join(d[k]), highlight=False)
+    if d.get("requirements"):
+        t = Table(title="requirements whose status changed", title_justify="left")
+        for col in ("requirement / component", "old -> new", "reason"):
+            t.add_column(col)
+        for r in d["requirements"]:
+            change = f"{r['old'] or '(absent)'} -> {r['new'] or '(absent)'}"
+            t.add_row(r["id"], f"[bold red]{change}[/]" if r["coverage_lost"] else change, r["reason"] or "")
+        out.print(t)
     if d["regressions"]:
-        out.print(f"[bold red]{d['regressions']} check(s) turned from pass to fail[/]")
+        lost = sum(1 for r in d.get("requirements", []) if r["coverage_lost"])
+        out.print(
+            f"[bold red]{d['regressions'] - lost} check(s) turned from pass to fail, "
+            f"{lost} requirement(s) no longer checked[/]"
+        )
     sys.stdout.flush()
     raise typer.Exit(code)

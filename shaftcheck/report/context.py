@@ -1,4 +1,4 @@
-"""From the results document to the dossier's template context (DESIGN §7; docs/dossier.md).
+"""From the results document to the dossier's template context (docs/dossier.md).
 
 The dossier renders only from the results document (docs/results-contract.md): this module reads
 that document and prepares, section by section and in reading order, what the templates print —
@@ -443,6 +443,7 @@ class DossierBuilder:
             "summary": self.verdict.get("summary"),
             "quick": bool(self.verdict.get("quick") or _g(self.scan, "quick", default=False)),
             "notices": len(self.verdict.get("notices") or []),
+            "not_checked": len(self.verdict.get("not_checked_ids") or []),
             "warnings": sum(
                 1 for n in self.verdict.get("notices") or [] if n.get("severity") in ("warning", "error")
             ),
@@ -486,7 +487,71 @@ class DossierBuilder:
         named = next((c for c in self.checks if c.get("id") == worst.get("id")), None)
         worst_label = f"{named.get('component', '')}, {named.get('criterion', '')}" if named else None
         self.section(
-            "verdict", None, table=table, notices=notices, verdict=self.verdict, worst_label=worst_label
+            "verdict",
+            None,
+            table=table,
+            requirements=self.requirements_table(),
+            scope=self.doc.get("scope"),
+            counts=self.verdict.get("requirements"),
+            notices=notices,
+            verdict=self.verdict,
+            worst_label=worst_label,
+        )
+
+    def requirements_table(self) -> Table | None:
+        """Every requirement of the rule edition, once per component, with its status (results
+        ``requirements``); None for a document written before requirement rows existed."""
+        reqs = self.doc.get("requirements")
+        if not isinstance(reqs, list):
+            return None
+        status_cls = {
+            "pass": "pass",
+            "fail": "fail",
+            "not checked": "warn",
+            "not applicable": "",
+            "outside scope": "",
+        }
+        rows = []
+        previous = None
+        for r in reqs:
+            st = str(r.get("status", ""))
+            why = r.get("reason") or ""
+            if r.get("answered_by"):
+                why = (why + "; " if why else "") + f"answered by {r['answered_by']}"
+                if r.get("reference"):
+                    why += f" ({r['reference']})"
+            if st in ("pass", "fail"):
+                checks = ", ".join(str(c).split("/", 1)[-1] for c in r.get("checks") or [])
+                u = r.get("utilisation")
+                util = f"utilisation {pct(u)}; " if u is not None else ""
+                why = f"{util}check {checks}" + (f"; {why}" if why else "")
+            # the requirement's title once, on the first of its rows (one row per component)
+            same = r.get("requirement") == previous
+            previous = r.get("requirement")
+            rows.append(
+                [
+                    "″" if same else f"{r.get('requirement', '')}: {r.get('title', '')}",
+                    r.get("component") or ("(line)" if r.get("component_kind") == "line" else "–"),
+                    "″"
+                    if same
+                    else (
+                        f"{r.get('rule_set', '')} {r.get('clause', '')}"
+                        if r.get("class_rule", True)
+                        else "maker's data, not a class rule"
+                    ),
+                    cell(st.upper(), status_cls.get(st, "")),
+                    why,
+                ]
+            )
+        return self.n.table(
+            "Requirements of the rule edition (with UR M68 and the Cardan joints' maker's data), once per "
+            "component, and what answers each: PASS / FAIL (the highest utilisation of its checks), NOT "
+            "CHECKED (in scope and applicable but not evaluated, with the reason or the missing input), NOT "
+            "APPLICABLE (why), OUTSIDE SCOPE (answered elsewhere: by whom). The verdict is compliant only "
+            "when no requirement is failed or not checked.",
+            ["requirement", "component", "rule set and clause", "status", "why / how"],
+            rows,
+            cls="requirements",
         )
 
     # ---- model ------------------------------------------------------------------------------------
@@ -1162,7 +1227,7 @@ class DossierBuilder:
         self.section("phase", None, figures=items, step=phases[1] - phases[0], count=len(phases))
 
     def _phase_reference(self) -> str:
-        """What the ice start phase is measured from, for this line (DESIGN §4)."""
+        """What the ice start phase is measured from, for this line (docs/theory.md §8)."""
         pm = _g(self.model, "prime_mover", default={})
         if self.has_joints:
             return (
@@ -1299,6 +1364,30 @@ class DossierBuilder:
                     rows.append([key, num(det[key]) if not isinstance(det[key], str) else det[key]])
             if det.get("sigma_B") is not None:
                 rows.append(["σ_B used", f"{num(float(det['sigma_B']) / 1e6)} MPa"])
+            if det.get("F_ex") is not None:
+                root = det.get("blade_root") or {}
+                rows.append(
+                    [
+                        "blade failure load F_ex",
+                        f"{num(float(det['F_ex']) / 1e3)} kN = {det.get('F_ex_formula', '')} "
+                        f"({det.get('F_ex_rule_set', '')} {det.get('F_ex_clause', '')})",
+                    ]
+                )
+                rows.append(
+                    [
+                        "F_ex inputs",
+                        f"D = {num(det.get('D'))} m; blade root r = {num(root.get('r'))} m, c = "
+                        f"{num(root.get('c'))} m, t = {num(root.get('t'))} m (propeller.blade_root); "
+                        f"σ_ref1 = {num(float(det.get('sigma_ref1') or 0.0) / 1e6)} MPa",
+                    ]
+                )
+                rows.append(
+                    [
+                        "shaft",
+                        f"bore d_i = {num(float(det.get('d_i') or 0.0) * 1e3)} mm, σ_0.2 = "
+                        f"{num(float(det.get('yield_strength') or 0.0) / 1e6)} MPa",
+                    ]
+                )
             if c.get("note"):
                 rows.append(["note", c["note"]])
             fig = None

@@ -328,3 +328,95 @@ def blade_force_backward_ur_i3(
         },
         notes=tuple(notes),
     )
+
+
+# --------------------------------------------------------------------------------------------------
+# blade failure load
+
+
+def blade_reference_stress(yield_strength: float, uts: float, rules: RuleSet | str | None = None) -> float:
+    """Reference stress of the blade material, sigma_ref1 = 0.6 sigma_0.2 + 0.4 sigma_u [Pa].
+
+    Parameters
+    ----------
+    yield_strength : float
+        0.2 % proof stress sigma_0.2 of the blade material [Pa].
+    uts : float
+        Tensile strength sigma_u of the blade material [Pa].
+
+    References
+    ----------
+    FSICR 2017, KR Ch 1 605.4; UR I3 Rev.2, KR Ch 2 305.3 (blade failure load).
+    """
+    rs = _rules(rules, FSICR)
+    sy = _positive("blade yield strength sigma_0.2", yield_strength, "Pa")
+    su = _positive("blade tensile strength sigma_u", uts, "Pa")
+    if sy > su:
+        raise RulesError(f"blade yield strength {sy:g} Pa exceeds its tensile strength {su:g} Pa")
+    a = rs.number("f_ex_reference_stress_weights", term="yield")
+    b = rs.number("f_ex_reference_stress_weights", term="uts")
+    return a * sy + b * su
+
+
+def blade_failure_load(
+    D: float,
+    root_radius: float,
+    chord: float,
+    thickness: float,
+    yield_strength: float,
+    uts: float,
+    rules: RuleSet | str | None = None,
+) -> tuple[float, dict[str, Any]]:
+    """Blade failure load F_ex [N]: the load at 0.8 R that makes the blade yield at its root section.
+
+    ::
+
+        F_ex = 300 * c * t^2 * sigma_ref1 / (0.8 D - 2 r)      [kN; c, t, D, r in m; sigma_ref1 in MPa]
+        sigma_ref1 = 0.6 sigma_0.2 + 0.4 sigma_u
+
+    Parameters
+    ----------
+    D : float
+        Propeller diameter [m].
+    root_radius : float
+        Radius r of the cylindrical root section [m] (must be below 0.4 D).
+    chord, thickness : float
+        Chord length c and maximum thickness t of the root section [m].
+    yield_strength, uts : float
+        sigma_0.2 and sigma_u of the blade material [Pa].
+
+    Returns
+    -------
+    (F_ex [N], provenance) where the provenance holds the formula, clause, status and inputs.
+
+    References
+    ----------
+    FSICR 2017, KR Ch 1 605.4; UR I3 Rev.2, KR Ch 2 305.3 (the UR writes the coefficient as
+    0.3 * 10^3). The load is used by the shaft-line checks of FSICR 2017 606.4 (safety factor 1.0 against
+    yield) and UR I3 Rev.2 306 (propeller-shaft bending, bearings).
+    """
+    rs = _rules(rules, FSICR)
+    _positive("D (propeller diameter)", D, "m")
+    r = _positive("blade root radius r", root_radius, "m")
+    c = _positive("blade root chord c", chord, "m")
+    t = _positive("blade root thickness t", thickness, "m")
+    coeff = rs.value("f_ex_coefficient")
+    lever = rs.number("f_ex_lever_factor")
+    arm = lever * D - 2.0 * r
+    if arm <= 0.0:
+        raise RulesError(
+            f"the blade root radius r = {r:g} m must be below {lever / 2:g} D = {lever / 2 * D:g} m "
+            f"(F_ex has {lever:g} D - 2 r in its denominator)"
+        )
+    sigma_ref = blade_reference_stress(yield_strength, uts, rs)
+    value_kn = float(coeff) * c * t * t * (sigma_ref / 1e6) / arm
+    info = {
+        "formula": "F_ex = 300*c*t^2*sigma_ref1/(0.8*D - 2*r) [kN], sigma_ref1 = 0.6*sigma_0.2 + 0.4*sigma_u",
+        "clause": coeff.clause,
+        "status": coeff.status,
+        "rule_set": rs.name,
+        "inputs": {"D": D, "r": r, "c": c, "t": t, "sigma_0.2": float(yield_strength), "sigma_u": float(uts)},
+        "sigma_ref1": sigma_ref,
+        "unit": "N",
+    }
+    return value_kn * 1e3, info

@@ -114,6 +114,35 @@ class _Entry(BaseModel):
         return self
 
 
+class _Requirement(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    id: str = Field(min_length=1, pattern=r"^[a-z0-9][a-z0-9-]*$")
+    title: str = Field(min_length=1)
+    clause: str = Field(min_length=1)
+    status: Status
+    applies_to: Literal["shaft", "coupling", "clutch", "gear", "cardan", "propeller", "line"]
+    sections: list[str] | None = None
+    condition: Literal["notched"] | None = None
+    checks: list[str] = Field(default_factory=list)
+    inputs: list[str] = Field(default_factory=list)
+    not_evaluated: str | None = None
+    inconclusive_pass: str | None = None
+    outside_tool: str | None = None
+    note: str | None = None
+
+    @model_validator(mode="after")
+    def _how(self) -> _Requirement:
+        ways = sum(1 for x in (bool(self.checks), self.not_evaluated, self.outside_tool) if x)
+        if ways != 1:
+            raise ValueError(
+                "a requirement names exactly one of: 'checks' (the check keys that evaluate it), "
+                "'not_evaluated' (why shaftcheck does not evaluate it) or 'outside_tool' (who does)"
+            )
+        if self.inconclusive_pass and not self.checks:
+            raise ValueError("'inconclusive_pass' needs 'checks'")
+        return self
+
+
 class _RuleFile(BaseModel):
     model_config = ConfigDict(extra="forbid", populate_by_name=True)
     schema_: Literal[1] = Field(alias="schema")
@@ -125,6 +154,15 @@ class _RuleFile(BaseModel):
     clause_numbering: str = Field(min_length=1)
     notes: list[str] = Field(default_factory=list)
     entries: dict[str, _Entry] = Field(min_length=1)
+    requirements: list[_Requirement] = Field(default_factory=list)
+
+    @field_validator("requirements")
+    @classmethod
+    def _unique_requirements(cls, reqs: list[_Requirement]) -> list[_Requirement]:
+        dup = [k for k, n in Counter(r.id for r in reqs).items() if n > 1]
+        if dup:
+            raise ValueError(f"requirement id(s) {', '.join(dup)} appear more than once")
+        return reqs
 
     @field_validator("entries")
     @classmethod
@@ -252,6 +290,41 @@ class RuleValue:
 
 
 @dataclass(frozen=True)
+class Requirement:
+    """One requirement of a rule edition on the propulsion line (``requirements:`` of a rule file).
+
+    How shaftcheck answers it is exactly one of: ``checks`` (the keys of the check records that evaluate
+    it, e.g. ``fsicr-yield``), ``not_evaluated`` (why shaftcheck does not evaluate it: the assessment is
+    then incomplete unless the spec's ``scope`` declares it submitted elsewhere) or ``outside_tool``
+    (who answers it instead, e.g. the propeller maker's blade-strength calculation).
+
+    ``applies_to`` is the kind of component it is stated for (``shaft``, ``coupling``, ``clutch``,
+    ``gear``, ``cardan``, ``propeller`` or ``line``); ``sections`` narrows shafts to their ``section``;
+    ``condition`` ``notched`` to shaft sections with a stress concentration (alpha_t > 1); ``inputs``
+    are the fields of the component's spec element (dotted, e.g. ``material.yield``) the checks need;
+    ``inconclusive_pass`` says why a passing check does not settle the requirement (a failing one
+    does).
+    """
+
+    id: str
+    title: str
+    clause: str
+    status: Status
+    applies_to: str
+    ruleset: str
+    document: str
+    edition: str
+    sections: tuple[str, ...] | None = None
+    condition: str | None = None
+    checks: tuple[str, ...] = ()
+    inputs: tuple[str, ...] = ()
+    not_evaluated: str | None = None
+    inconclusive_pass: str | None = None
+    outside_tool: str | None = None
+    note: str | None = None
+
+
+@dataclass(frozen=True)
 class Entry:
     """A validated rule-file entry (values normalised: keys as text, numbers as float)."""
 
@@ -302,6 +375,27 @@ class RuleSet:
         self.source = model.source
         self.clause_numbering = model.clause_numbering
         self.notes: tuple[str, ...] = tuple(model.notes)
+        self.requirements: tuple[Requirement, ...] = tuple(
+            Requirement(
+                id=r.id,
+                title=r.title,
+                clause=r.clause,
+                status=r.status,
+                applies_to=r.applies_to,
+                ruleset=model.name,
+                document=model.document,
+                edition=model.edition,
+                sections=tuple(r.sections) if r.sections is not None else None,
+                condition=r.condition,
+                checks=tuple(r.checks),
+                inputs=tuple(r.inputs),
+                not_evaluated=r.not_evaluated,
+                inconclusive_pass=r.inconclusive_pass,
+                outside_tool=r.outside_tool,
+                note=r.note,
+            )
+            for r in model.requirements
+        )
         self._entries: dict[str, Entry] = {}
         for key, e in model.entries.items():
             value = _normalise(e.value, len(e.keys))
@@ -580,6 +674,61 @@ def load_ruleset(name: str, directory: Path | str | None = None) -> RuleSet:
             f"unknown rule set {name!r}; available: {', '.join(known) or 'none'} (looked in {d})"
         ) from None
     return _load_cached(str(path.resolve()), st.st_mtime_ns, st.st_size)
+
+
+# UR M68 (torsional vibration) is checked beside the ice-class rule set of the vessel
+COMPANION_RULESETS: tuple[str, ...] = ("iacs-ur-m68",)
+
+MAKER = "maker"
+MAKER_CLAUSE = "maker's data, not a class rule"
+
+
+# Cardan joints: no class rule covers them (FSICR 2017, UR I3 Rev.2 and UR M68 name clutches, elastic
+# couplings, splines, gears and bearings, not universal joints); the maker's ratings are what is checked.
+def _maker_requirement(id: str, title: str, **how: Any) -> Requirement:
+    return Requirement(
+        id=id,
+        title=title,
+        clause=MAKER_CLAUSE,
+        status="DERIVED",
+        applies_to="cardan",
+        ruleset=MAKER,
+        document="maker's data",
+        edition="-",
+        **how,
+    )
+
+
+MAKER_REQUIREMENTS: tuple[Requirement, ...] = (
+    _maker_requirement(
+        "cardan-peak",
+        "Cardan joints: largest transmitted torque <= the maker's peak rating T_peak",
+        checks=("cardan-peak",),
+        inputs=("T_peak",),
+    ),
+    _maker_requirement(
+        "cardan-fatigue",
+        "Cardan joints: the ice torque spectrum against the maker's rated torque and fatigue data",
+        not_evaluated=(
+            "the maker's fatigue data (rated torque T_rated with its duty and the S-N curve of the joint) "
+            "are not compared with the ice torque spectrum; ask the maker for the joint's ice rating"
+        ),
+    ),
+)
+
+
+def requirements_for(rules: str) -> tuple[Requirement, ...]:
+    """The requirements the verdict answers for a vessel under ``rules``: those of the ice-class rule
+    set, then those of its companions (UR M68), in file order, then the Cardan joints' maker's data."""
+    out: list[Requirement] = []
+    for name in (rules, *(c for c in COMPANION_RULESETS if c != rules)):
+        out.extend(load_ruleset(name).requirements)
+    return (*out, *MAKER_REQUIREMENTS)
+
+
+def requirement_ids(rules: str) -> list[str]:
+    """Ids of :func:`requirements_for` ``rules``."""
+    return [r.id for r in requirements_for(rules)]
 
 
 def ruleset_for_class(ice_class: str) -> str:

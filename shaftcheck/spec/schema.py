@@ -18,6 +18,7 @@ the enclosing mapping. Warnings (suspicious but possible values) are not raised 
 from __future__ import annotations
 
 import datetime as _dt
+import difflib
 import hashlib
 import json
 import math
@@ -60,8 +61,8 @@ FSICR_CLASSES = ("IA Super", "IA", "IB", "IC")
 POLAR_CLASSES = ("PC1", "PC2", "PC3", "PC4", "PC5", "PC6", "PC7")
 RULE_SETS = ("fsicr-2017", "iacs-ur-i3-rev2")
 
-MAX_INCLINATION = math.radians(45.0)  # the joint model is valid for 0 <= beta < 45 deg (DESIGN §3)
-DEFAULT_SHEAR_MODULUS = 80e9  # Pa, steel; the default of Material.G (theory.md §5.1: G = 79-81 GPa)
+MAX_INCLINATION = math.radians(45.0)  # the joint model is valid for 0 <= beta < 45 deg
+DEFAULT_SHEAR_MODULUS = 80e9  # Pa, steel; the default of Material.G (docs/theory.md §3.1)
 SPEED_PERCENT_LIMITS = (0.0, 200.0)  # analysis.speeds.to as a percentage of MCR: (lower, upper] bound
 
 Loc = tuple[str | int, ...]
@@ -148,7 +149,7 @@ class BladeRoot(StrictModel):
     """The blade's cylindrical root section, for the blade failure load F_ex.
 
     F_ex = 300 * c * t^2 * sigma_ref1 / (0.8 D - 2 r) [kN] with sigma_ref1 = 0.6 sigma_0.2 + 0.4 sigma_u
-    (FSICR 2017 / IACS UR I3 Rev.2 blade failure load; rules.md §1.8). The shaft-line checks use F_ex
+    (FSICR 2017, KR Ch 1 605.4; IACS UR I3 Rev.2, KR Ch 2 305.3). The shaft-line checks use F_ex
     (UR I3 Rev.2 306: propeller-shaft bending, bearings; FSICR 2017 606: safety factor 1.0 against yield).
     """
 
@@ -815,6 +816,32 @@ class Analysis(StrictModel):
         return v
 
 
+class ScopeExclusion(StrictModel):
+    """A requirement that this submission does not cover: it is answered elsewhere, by someone named."""
+
+    requirement: str = Field(
+        min_length=1, description="requirement id of the rule set (`shaftcheck rules requirements`)"
+    )
+    by: str = Field(min_length=1, max_length=200, description="who answers it (e.g. the propeller maker)")
+    reference: str | None = Field(
+        default=None, max_length=300, description="the document that answers it (title, number, revision)"
+    )
+    components: list[str] | None = Field(
+        default=None, min_length=1, description="only these components (line element names); default all"
+    )
+
+
+class Scope(StrictModel):
+    """What this submission covers, printed on the dossier's verdict page."""
+
+    statement: str | None = Field(
+        default=None, max_length=2000, description="what the submission covers, in the author's words"
+    )
+    elsewhere: list[ScopeExclusion] = Field(
+        default_factory=list, description="requirements submitted elsewhere (outside this submission's scope)"
+    )
+
+
 class Spec(StrictModel):
     schema_: Literal[1] = Field(alias="schema", description="input-file schema version (1)")
     vessel: Vessel = Field(description="vessel and class")
@@ -824,6 +851,7 @@ class Spec(StrictModel):
     damping: DampingSpec = Field(default_factory=DampingSpec, description="global damping")
     operation: Operation = Field(description="operating speed range")
     analysis: Analysis = Field(default_factory=Analysis, description="analysis settings")
+    scope: Scope = Field(default_factory=Scope, description="what this submission covers")
 
     model_config = ConfigDict(
         extra="forbid", populate_by_name=True, validate_assignment=True, allow_inf_nan=False
@@ -860,8 +888,55 @@ class Spec(StrictModel):
         problems += self._topology_problems()
         problems += self._inclination_problems()
         problems += self._speed_problems()
+        problems += self._scope_problems()
         _raise_if(problems)
         return self
+
+    def _scope_problems(self) -> list[tuple[Loc, str]]:
+        """Every requirement named under scope.elsewhere exists in the rule sets the verdict uses, once,
+        and names only components of the line."""
+        if not self.scope.elsewhere:
+            return []
+        from shaftcheck.rules.ruleset import requirement_ids  # the rule files, not the analysis
+
+        known = requirement_ids(self.vessel.rules)
+        names = [item.element.name for item in self.line]  # type: ignore[attr-defined]
+        problems: list[tuple[Loc, str]] = []
+        declared: dict[str, list[tuple[int, list[str] | None]]] = {}
+        for i, ex in enumerate(self.scope.elsewhere):
+            if ex.requirement not in known:
+                close = difflib.get_close_matches(ex.requirement, known, n=1, cutoff=0.6)
+                problems.append(
+                    (
+                        ("scope", "elsewhere", i, "requirement"),
+                        f"{ex.requirement!r} is not a requirement of {self.vessel.rules}"
+                        + (f" (did you mean {close[0]!r}?)" if close else "")
+                        + "; `shaftcheck rules requirements` lists them",
+                    )
+                )
+            for j, c in enumerate(ex.components or []):
+                if c not in names:
+                    problems.append(
+                        (
+                            ("scope", "elsewhere", i, "components", j),
+                            f"{c!r} is not the name of a line element (elements: "
+                            + ", ".join(repr(n) for n in names)
+                            + ")",
+                        )
+                    )
+            earlier = declared.setdefault(ex.requirement, [])
+            for j, comps in earlier:
+                # a declaration without a component list covers every component
+                if comps is None or ex.components is None or set(comps) & set(ex.components):
+                    problems.append(
+                        (
+                            ("scope", "elsewhere", i, "requirement"),
+                            f"{ex.requirement!r} is already declared by scope.elsewhere[{j}]",
+                        )
+                    )
+                    break
+            earlier.append((i, ex.components))
+        return problems
 
     # ---- cross-field checks (errors) ----------------------------------------------------------------
     def _name_problems(self) -> list[tuple[Loc, str]]:
@@ -988,7 +1063,7 @@ class Spec(StrictModel):
         is the angle between the two shaft axes, beta > 0, turning about the normal to the plane of
         the two shafts (docs/theory.md §1.2); at beta = 0 that plane and its normal are undefined, so
         the inclination equation J_beta beta'' + c_beta beta' + k_beta (beta - beta0) = Q_beta
-        (docs/theory.md §6, DESIGN §4) is singular there. The solver keeps a dynamic beta in the open
+        (docs/theory.md §6) is singular there. The solver keeps a dynamic beta in the open
         interval (0, 45) deg (``InclinationRangeError`` otherwise): every grid point started at 0
         would fail. A *fixed* joint at beta = 0 is a rigid connection (docs/theory.md §4.2,
         verification V7) and stays legal.
@@ -1014,7 +1089,7 @@ class Spec(StrictModel):
         """Why this line cannot be analysed from the initial inclination ``beta`` [rad], or None.
 
         ``beta`` is applied to every joint (as one entry of ``analysis.inclinations`` is). It must be
-        a finite angle in [0, 45) deg (the joint model's range, DESIGN §3), and not 0 when a joint's
+        a finite angle in [0, 45) deg (the joint model's range), and not 0 when a joint's
         inclination is dynamic (see :meth:`_inclination_problems`). For callers that take an
         inclination from elsewhere than the file (a command-line option) and want the file's rules.
         """

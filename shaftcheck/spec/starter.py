@@ -33,7 +33,7 @@ propeller:
   pitch: fixed                    # fixed or controllable
   node: propeller                 # the line inertia that is the propeller (the last one)
   entrained_water: 3.75 kg*m^2    # added to the propeller inertia
-  # bollard_speed: 696 rpm        # the rule's n for Q_max; default from the rule (rules.md 1.2)
+  # bollard_speed: 696 rpm        # the rule's n for Q_max; default from the rule (docs/input.md)
   # torque_at_rated: 7.64 kN*m    # free-running propeller torque at MCR; default P / omega
 
 prime_mover:
@@ -109,4 +109,9 @@ analysis:
   speeds: {from: 300 rpm, to: 105 %, step: 15 rpm}   # 'to' may be a percentage of MCR
   phase_step: 1 deg               # ice start-phase scan
   dt: auto
+
+# scope:                          # what this submission covers (printed on the dossier's verdict page)
+#   statement: Ice-load analysis of the shaft line; the component calculations below are separate.
+#   elsewhere:                    # answered elsewhere; ids: `shaftcheck rules requirements fsicr-2017`
+#     - {requirement: bearings-blade-failure, by: shipyard, reference: "bearing calculation, rev. A"}
 """

@@ -1,6 +1,6 @@
 """The verdict: every acceptance criterion of the shaft line, evaluated over the whole scan grid.
 
-Per component the torque quantities come from the scan envelopes (DESIGN §6):
+Per component the torque quantities come from the scan envelopes (docs/verdict.md §1):
 
 * Q_peak = the largest |T| over the ice sequence at any grid point (case, speed, beta0, phase), mean
   torques included (FSICR 2017 / UR I3 Rev.2: KR Ch 1 605.6(4), KR Ch 2 305.6(3));
@@ -47,19 +47,23 @@ from shaftcheck.rules.ice import (
     shortcut_applicable,
     shortcut_speed_window,
 )
-from shaftcheck.rules.ruleset import RuleSet, load_ruleset
+from shaftcheck.rules.ruleset import MAKER as MAKER_RULESET
+from shaftcheck.rules.ruleset import MAKER_CLAUSE, RuleSet, load_ruleset
 from shaftcheck.scan.plan import ScanPlan
 from shaftcheck.scan.result import ScanResult
 from shaftcheck.spec.schema import Spec
 from shaftcheck.verdict import quantities as qty
+from shaftcheck.verdict import requirements as rq
 
 COMPLIANT = "compliant"
 NOT_COMPLIANT = "not compliant"
 ANALYSIS_FAILED = "analysis failed"
-EXIT_CODES = {COMPLIANT: 0, NOT_COMPLIANT: 1, ANALYSIS_FAILED: 3}
+INCOMPLETE = "incomplete"
+# 2 is bad input (the CLI's, before any verdict)
+EXIT_CODES = {COMPLIANT: 0, NOT_COMPLIANT: 1, ANALYSIS_FAILED: 3, INCOMPLETE: 4}
+# shaft sections that carry the propeller's blade failure load F_ex in bending
+FEX_SECTIONS = ("propeller", "stern_tube")
 
-MAKER_CLAUSE = "maker's data, not a class rule"
-MAKER_RULESET = "maker"
 MAKER_STATUS = "MAKER'S DATA"
 M68_SECTIONS = ("intermediate", "thrust", "propeller", "stern_tube")
 # UR M68 Table C_K used when the spec gives none and the section has one value (KR 5-4 Table 5.4.1)
@@ -78,13 +82,19 @@ class Evaluation:
     checks: list[dict[str, Any]]
     verdict: dict[str, Any]
     shortcut: dict[str, Any] = field(default_factory=dict)
+    requirements: list[dict[str, Any]] = field(default_factory=list)
 
     @property
     def exit_code(self) -> int:
         return int(self.verdict["exit_code"])
 
     def to_dict(self) -> dict[str, Any]:
-        return {"checks": self.checks, "verdict": self.verdict, "shortcut": self.shortcut}
+        return {
+            "checks": self.checks,
+            "requirements": self.requirements,
+            "verdict": self.verdict,
+            "shortcut": self.shortcut,
+        }
 
 
 # --------------------------------------------------------------------------------------------------
@@ -194,7 +204,7 @@ def coupling_checks(
 
 def cardan_peak_check(name: str, q_peak: float, t_peak: float) -> CheckResult:
     """Cardan joint: the largest |torque| next to the joint against the maker's peak rating [N*m].
-    No class rule covers Cardan joints (research notes: rules.md §2.3): maker's data."""
+    No class rule covers Cardan joints (docs/verdict.md §5): maker's data."""
     return make_check(
         "Cardan joint peak torque (maker's rating)",
         abs(q_peak),
@@ -440,13 +450,25 @@ def _stall_notices(scan: ScanResult, rules: RuleSet) -> list[dict[str, Any]]:
 
 
 def _verdict(
-    checks: list[dict[str, Any]], scan: ScanResult, notices: list[dict[str, Any]], plan: ScanPlan
+    checks: list[dict[str, Any]],
+    scan: ScanResult,
+    notices: list[dict[str, Any]],
+    plan: ScanPlan,
+    requirements: list[dict[str, Any]],
 ) -> dict[str, Any]:
+    """The verdict from the checks and the requirement rows: analysis failed > not compliant >
+    incomplete > compliant (docs/verdict.md, "The verdict and the exit code")."""
     failed = [c for c in checks if not c["passed"]]
     failed_class = [c for c in failed if c["class_rule"]]
     failed_maker = [c for c in failed if not c["class_rule"]]
     errors = [n for n in notices if n["severity"] == "error" and n["kind"] != "analysis"]
     n_class = sum(1 for c in checks if c["class_rule"])
+    counts = rq.summary_counts(requirements)
+    unchecked = [r for r in requirements if r["status"] == rq.NOT_CHECKED]
+    coverage = (
+        f"{counts[rq.PASS]} requirement(s) pass, {counts[rq.NOT_CHECKED]} not checked, "
+        f"{counts[rq.NOT_APPLICABLE]} not applicable, {counts[rq.OUTSIDE_SCOPE]} outside the scope"
+    )
     if scan.failures or not scan.ok.any():
         status = ANALYSIS_FAILED
         if scan.ok.any():
@@ -470,9 +492,17 @@ def _verdict(
         if n_class == 0:
             parts.append("no class-rule check could be made (no component carries the data for one)")
         summary = "not compliant: " + "; ".join(parts)
+        if unchecked:
+            summary += f"; besides, {len(unchecked)} requirement(s) not checked"
+    elif unchecked:
+        status = INCOMPLETE
+        summary = (
+            f"incomplete: all {len(checks)} check(s) made pass, but {len(unchecked)} applicable "
+            f"requirement(s) in scope are not checked ({coverage})"
+        )
     else:
         status = COMPLIANT
-        summary = f"compliant: all {len(checks)} check(s) pass"
+        summary = f"compliant: all {len(checks)} check(s) pass ({coverage})"
     worst = max(checks, key=lambda c: c["utilisation"], default=None)
     stalled = int((scan.ok[..., None] & scan.stalled).sum())
     if plan.quick:
@@ -487,6 +517,8 @@ def _verdict(
         "failed_class_rule": len(failed_class),
         "failed_makers_data": len(failed_maker),
         "failed_ids": [c["id"] for c in failed],
+        "requirements": counts,
+        "not_checked_ids": [r["id"] for r in unchecked],
         "worst": None
         if worst is None
         else {"id": worst["id"], "utilisation": worst["utilisation"], "margin": worst["margin"]},
@@ -556,8 +588,13 @@ def evaluate(
     shortcut = shortcut_summary(spec, line, plan, scan, rules, campbells, peaks)
     q_r = {r["component"]: r["Q_r"] for r in shortcut["components"]}
     checks: list[dict[str, Any]] = []
+
+    def finish() -> Evaluation:
+        rows = rq.assess(spec, checks, notices)
+        return Evaluation(checks, _verdict(checks, scan, notices, plan, rows), shortcut, rows)
+
     if not scan.ok.any():
-        return Evaluation(checks, _verdict(checks, scan, notices, plan), shortcut)
+        return finish()
 
     blades = line.propeller.blades
     n_ice = qty.reference_n_ice(spec, rules, line.propeller.rated_speed)
@@ -724,7 +761,8 @@ def evaluate(
         )
 
     checks += m68_checks(line, scan, m68, notices)
-    return Evaluation(checks, _verdict(checks, scan, notices, plan), shortcut)
+    checks += blade_failure_checks(spec, line, rules, ur_i3, notices)
+    return finish()
 
 
 def m68_checks(
@@ -767,6 +805,10 @@ def m68_checks(
         sigma_b = m68r.sigma_b_for_tau(part.uts, part.section, material, m68)
         r = m68r.check_tv_continuous(w["tau"], w["lambda"], sigma_b, ck, part.d, m68)
         notes = [ck_note] if ck_note else []
+        notes.append(
+            "tau_v holds the Cardan-joint and prime-mover orders only (the model has no propeller "
+            "blade-rate excitation): a failure is conclusive, a pass does not settle UR M68"
+        )
         if outside:
             notes.append(
                 "speeds above 1.05 x MCR are outside UR M68 and not checked: "
@@ -791,6 +833,69 @@ def m68_checks(
                 r, "m68-tau-c", part.name, "shaft", point, True, details, " ".join(notes) if notes else None
             )
         )
+    return out
+
+
+def blade_failure_checks(
+    spec: Spec, line: ShaftLine, rules: RuleSet, ur_i3: RuleSet, notices: list[dict[str, Any]]
+) -> list[dict[str, Any]]:
+    """The propeller shaft under the blade failure load F_ex in bending, for every propeller or stern-tube
+    shaft section with a diameter and a yield strength, when the blade root is given.
+
+    F_ex from the blade root section (:func:`shaftcheck.rules.blade.blade_failure_load`, the vessel's
+    rule set); the required diameter d_p = 160 cbrt(F_ex D / (sigma_0.2 (1 - d_i^4/d_p^4))) of UR I3 Rev.2
+    (KR Ch 2 306, propeller shaft (A)). Under FSICR 2017 (KR Ch 1 606.4: safety factor 1.0 against yield
+    under F_ex, no formula) the same formula is used and labelled so. Bending only: the rule's
+    combination with axial force and torsion "where significant" is not made.
+    """
+    from shaftcheck.rules.blade import blade_failure_load
+
+    root = spec.propeller.blade_root
+    if root is None:
+        return []
+    D = spec.propeller.diameter
+    out: list[dict[str, Any]] = []
+    for i, part in components(line):
+        if part.kind != "shaft" or part.section not in FEX_SECTIONS:
+            continue
+        if part.d is None or part.yield_strength is None:
+            continue  # the requirement row names the missing fields
+        try:
+            f_ex, info = blade_failure_load(
+                D, root.radius, root.chord, root.thickness, root.yield_strength, root.uts, rules
+            )
+            r = al.check_shaft_bending_ur_i3(f_ex, D, part.d, part.d_i, part.yield_strength, ur_i3)
+        except RulesError as exc:
+            notices.append(
+                notice(
+                    "not evaluated",
+                    "error",
+                    f"shaft {part.name!r}: blade failure load check not evaluated: {exc}",
+                    component=part.name,
+                )
+            )
+            continue
+        note = (
+            "FSICR 2017 606.4 asks a safety factor of 1.0 against yield under F_ex and gives no formula: "
+            "the UR I3 Rev.2 propeller-shaft bending formula is used. Bending only (axial force and torsion "
+            "not combined)."
+            if rules.name == FSICR
+            else "Bending only (axial force and torsion not combined); the rule lets the diameter be "
+            "reduced forward of the aft stern-tube bearing, which is not used here."
+        )
+        details = {
+            "F_ex": f_ex,
+            "F_ex_formula": info["formula"],
+            "F_ex_clause": info["clause"],
+            "F_ex_rule_set": info["rule_set"],
+            "sigma_ref1": info["sigma_ref1"],
+            "blade_root": {"r": root.radius, "c": root.chord, "t": root.thickness},
+            "D": D,
+            "d_i": part.d_i,
+            "yield_strength": part.yield_strength,
+            "spring": line.springs[i].name,
+        }
+        out.append(check_record(r, "fex-bending", part.name, "shaft", None, True, details, note))
     return out
 
 

@@ -1,12 +1,18 @@
 """Compare two results documents for a design review: changed demands and margins, verdict flips.
 
-Checks are matched by their ``id`` (component/criterion). A check that passed in the old document and
-fails in the new one is a regression; ``shaftcheck diff`` exits 1 when there is one.
+Checks are matched by their ``id`` (component/criterion), requirement rows by theirs
+(requirement/component). A check that passed in the old document and fails in the new one is a
+regression, and so is a requirement row that was answered (pass, not applicable, outside scope) and is
+*not checked* in the new one (the design change lost coverage); ``shaftcheck diff`` exits 1 when there is
+one.
 """
 
 from __future__ import annotations
 
 from typing import Any
+
+# requirement statuses that answer a requirement; a row that leaves them for "not checked" lost coverage
+ANSWERED = ("pass", "not applicable", "outside scope")
 
 
 def _changed(a: float | None, b: float | None, rel_tol: float) -> bool:
@@ -30,8 +36,10 @@ def diff_results(old: dict[str, Any], new: dict[str, Any], rel_tol: float = 1e-9
     dict
         ``verdict`` (old/new status), ``flips`` (checks whose pass/fail changed, with ``direction``
         'pass->fail' or 'fail->pass'), ``changed`` (checks whose demand, capacity or margin changed),
-        ``added`` / ``removed`` check ids, ``input`` hashes, ``regressions`` (count of pass->fail) and
-        ``exit_code`` (1 when there is a regression, else 0).
+        ``added`` / ``removed`` check ids, ``requirements`` (rows whose status changed, added rows
+        with old None, removed rows with new None, each with ``coverage_lost``), ``input`` hashes,
+        ``regressions`` (pass->fail checks plus rows that became not checked) and ``exit_code`` (1 when
+        there is a regression, else 0).
     """
     a = {c["id"]: c for c in old.get("checks", [])}
     b = {c["id"]: c for c in new.get("checks", [])}
@@ -82,7 +90,24 @@ def diff_results(old: dict[str, Any], new: dict[str, Any], rel_tol: float = 1e-9
                     "passed_new": cn["passed"],
                 }
             )
+    ra = {r["id"]: r for r in old.get("requirements", [])}
+    rb = {r["id"]: r for r in new.get("requirements", [])}
+    req_changes = []
+    for rid in [*ra, *(k for k in rb if k not in ra)]:
+        so = ra[rid]["status"] if rid in ra else None
+        sn = rb[rid]["status"] if rid in rb else None
+        if so != sn:
+            req_changes.append(
+                {
+                    "id": rid,
+                    "old": so,
+                    "new": sn,
+                    "reason": rb[rid].get("reason") if rid in rb else None,
+                    "coverage_lost": sn == "not checked" and (so is None or so in ANSWERED),
+                }
+            )
     regressions = sum(1 for f in flips if f["direction"] == "pass->fail")
+    regressions += sum(1 for r in req_changes if r["coverage_lost"])
     vo, vn = old.get("verdict", {}), new.get("verdict", {})
     io, inew = old.get("input", {}), new.get("input", {})
     return {
@@ -95,6 +120,7 @@ def diff_results(old: dict[str, Any], new: dict[str, Any], rel_tol: float = 1e-9
         "changed": changed,
         "added": [k for k in b if k not in a],
         "removed": [k for k in a if k not in b],
+        "requirements": req_changes,
         "input": {
             "old_sha256": io.get("sha256"),
             "new_sha256": inew.get("sha256"),

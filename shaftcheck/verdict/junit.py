@@ -1,7 +1,10 @@
 """JUnit XML of the checks: one test case per check (classname = component, name = criterion).
 
 CI systems read it to show which acceptance criterion failed. A failure carries demand, capacity and the
-clause in its message; failed grid points of the analysis are errors of a test case 'analysis'. The
+clause in its message; failed grid points of the analysis are errors of a test case 'analysis'. Every
+requirement row that no check answers is a test case too: an *error* when it is not checked (in scope
+but not evaluated: the verdict is incomplete; the message says why and names the missing fields), *skipped*
+when it is not applicable or outside the scope (the message says why, or who answers it). The
 suite's time is the analysis time the document records (the scan's grid points, CPU seconds); the
 file is deterministic: same document, same bytes (no time stamps, fixed order).
 """
@@ -32,9 +35,12 @@ def junit_xml(doc: dict[str, Any]) -> bytes:
     verdict = doc.get("verdict", {})
     failures = doc.get("scan", {}).get("failures", [])
     vessel = doc.get("vessel", {})
+    rows = [r for r in doc.get("requirements", []) if r.get("status") not in ("pass", "fail")]
+    unchecked = [r for r in rows if r["status"] == "not checked"]
     n_fail = sum(1 for c in checks if not c["passed"])
-    n_err = len(failures)
-    tests = len(checks) + (1 if failures else 0)
+    n_err = len(failures) + len(unchecked)
+    n_skip = len(rows) - len(unchecked)
+    tests = len(checks) + len(rows) + (1 if failures else 0)
     # the suite's time: the analysis time of the scan's grid points (CPU seconds the document records);
     # a check itself takes no measurable time
     seconds = [x for x in _flat(doc.get("scan", {}).get("seconds", [])) if math.isfinite(x) and x >= 0]
@@ -47,6 +53,7 @@ def junit_xml(doc: dict[str, Any]) -> bytes:
             "tests": str(tests),
             "failures": str(n_fail),
             "errors": str(n_err),
+            "skipped": str(n_skip),
             "time": total,
         },
     )
@@ -58,7 +65,7 @@ def junit_xml(doc: dict[str, Any]) -> bytes:
             "tests": str(tests),
             "failures": str(n_fail),
             "errors": str(n_err),
-            "skipped": "0",
+            "skipped": str(n_skip),
             "time": total,
         },
     )
@@ -92,6 +99,25 @@ def junit_xml(doc: dict[str, Any]) -> bytes:
         else:
             out = ET.SubElement(case, "system-out")
             out.text = text
+    for r in rows:
+        case = ET.SubElement(
+            suite,
+            "testcase",
+            {
+                "classname": r.get("component") or "line",
+                "name": f"requirement {r['requirement']}: {r['title']}",
+                "time": "0",
+            },
+        )
+        where = f"{r['rule_set']} {r['clause']}"
+        if r["status"] == "not checked":
+            err = ET.SubElement(
+                case, "error", {"message": f"NOT CHECKED: {r.get('reason')}", "type": "not checked"}
+            )
+            err.text = f"id: {r['id']}\nclause: {where}\nmissing: {', '.join(r.get('missing') or []) or '-'}"
+        else:
+            by = f" (answered by {r['answered_by']})" if r.get("answered_by") else ""
+            ET.SubElement(case, "skipped", {"message": f"{r['status'].upper()}: {r.get('reason')}{by}"})
     if failures:
         case = ET.SubElement(
             suite, "testcase", {"classname": "analysis", "name": "every grid point completes", "time": total}

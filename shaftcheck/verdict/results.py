@@ -398,8 +398,27 @@ def build_results(
     if post is not None:
         doc["post"] = post
     doc["checks"] = ev.checks
+    doc["scope"] = scope_section(spec)
+    doc["requirements"] = ev.requirements
     doc["verdict"] = ev.verdict
     return plain(doc)
+
+
+def scope_section(spec: Spec) -> dict[str, Any]:
+    """The spec's scope declaration as the dossier prints it: the statement and what is answered
+    elsewhere (requirement id, components or all, by whom, reference)."""
+    return {
+        "statement": spec.scope.statement,
+        "elsewhere": [
+            {
+                "requirement": ex.requirement,
+                "components": list(ex.components) if ex.components is not None else None,
+                "by": ex.by,
+                "reference": ex.reference,
+            }
+            for ex in spec.scope.elsewhere
+        ],
+    }
 
 
 def save_results(doc: dict[str, Any], path: str | os.PathLike[str]) -> None:

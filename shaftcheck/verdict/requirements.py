@@ -1,0 +1,248 @@
+"""What the verdict covers: every requirement of the rule edition, once per component, with one status.
+
+The requirements are those of the vessel's rule set and of UR M68 (``requirements:`` of the rule files,
+:class:`~shaftcheck.rules.ruleset.Requirement`) and, for Cardan joints, which no class rule covers, the
+maker's-data requirements below. Each is stated for a kind of component; it gets one row per component
+of that kind in the line (one row for the line or the propeller), and each row one status:
+
+* ``pass`` / ``fail``: the check records that evaluate it (``Requirement.checks``) were made; fail when
+  any of them fails (its margin is the smallest of theirs);
+* ``not applicable``: the line has no component it applies to, or the component does not meet its
+  condition (a shaft section without a stress concentration for the notched-section check); the reason
+  is given;
+* ``not checked``: in scope and applicable, but not evaluated, with the reason: the spec fields it
+  needs that are missing (by field path, ``line[3] (elastic coupling).coupling.T_KV``), shaftcheck
+  does not evaluate it yet (``Requirement.not_evaluated``), a check that passed but cannot settle it
+  (``Requirement.inconclusive_pass``: UR M68 without the propeller's blade-rate excitation) or a check
+  that could not be evaluated (the notice's message);
+* ``outside scope``: answered elsewhere, either by its nature (``Requirement.outside_tool``: blade
+  strength is the propeller maker's) or because the spec's ``scope.elsewhere`` declares it, with who
+  answers it and the reference.
+
+A check that was made and failed is never hidden by a scope declaration: the row keeps the failure and
+notes the declaration. The verdict (:mod:`shaftcheck.verdict.checks`) is *incomplete* when any row is
+``not checked``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from pydantic import BaseModel
+
+from shaftcheck.rules.ruleset import MAKER, Requirement, requirements_for
+from shaftcheck.spec.schema import ScopeExclusion, Spec
+
+PASS = "pass"
+FAIL = "fail"
+NOT_APPLICABLE = "not applicable"
+NOT_CHECKED = "not checked"
+OUTSIDE_SCOPE = "outside scope"
+STATUSES = (PASS, FAIL, NOT_APPLICABLE, NOT_CHECKED, OUTSIDE_SCOPE)
+
+KIND_LABEL = {"cardan": "Cardan joint", "shaft": "shaft section"}
+
+# the top-level sections of the spec: an input path that starts with one of them is read from the spec,
+# any other from the component's own element
+SPEC_SECTIONS = ("vessel", "propeller", "prime_mover", "operation", "analysis", "damping")
+
+
+def requirements_catalogue(rules: str) -> tuple[Requirement, ...]:
+    """Every requirement the verdict answers under ``rules`` (rule set, UR M68, maker's data)."""
+    return requirements_for(rules)
+
+
+def _field(model: Any, name: str) -> Any:
+    """Field ``name`` of a pydantic model by its YAML key (alias) or attribute name; None if unset."""
+    if not isinstance(model, BaseModel):
+        return None
+    for attr, info in type(model).model_fields.items():
+        if name in (attr, info.alias):
+            return getattr(model, attr)
+    raise KeyError(name)
+
+
+def _resolve(spec: Spec, element: Any, path: str) -> Any:
+    parts = path.split(".")
+    node: Any = spec if parts[0] in SPEC_SECTIONS else element
+    for p in parts:
+        node = _field(node, p)
+        if node is None:
+            return None
+    return node
+
+
+def _components(spec: Spec, kind: str) -> list[tuple[int | None, str | None, Any]]:
+    """(line index, name, spec element) of every component of ``kind``."""
+    if kind == "line":
+        return [(None, None, spec)]
+    if kind == "propeller":
+        return [(None, spec.propeller.node, spec.propeller)]
+    return [
+        (i, item.element.name, item.element)  # type: ignore[attr-defined]
+        for i, item in enumerate(spec.line)
+        if item.kind == kind
+    ]
+
+
+def element_path(spec: Spec, index: int | None, name: str | None, path: str) -> str:
+    """A reader's field path: ``line[3] (elastic coupling).coupling.T_KV``, ``propeller.blade_root``."""
+    if path.split(".")[0] in SPEC_SECTIONS or index is None:
+        return path
+    return f"line[{index}] ({name}).{spec.line[index].kind}.{path}"
+
+
+def _declared(spec: Spec, req: Requirement, component: str | None) -> ScopeExclusion | None:
+    for ex in spec.scope.elsewhere:
+        if ex.requirement == req.id and (ex.components is None or component in ex.components):
+            return ex
+    return None
+
+
+def _row(req: Requirement, component: str | None, kind: str, index: int | None) -> dict[str, Any]:
+    return {
+        "id": req.id if component is None else f"{req.id}/{component}",
+        "requirement": req.id,
+        "title": req.title,
+        "rule_set": req.ruleset,
+        "clause": req.clause,
+        "rule_status": req.status,
+        "class_rule": req.ruleset != MAKER,
+        "component": component,
+        "component_kind": kind,
+        "line_index": index,
+        "status": NOT_CHECKED,
+        "reason": None,
+        "missing": [],
+        "checks": [],
+        "utilisation": None,
+        "margin": None,
+        "answered_by": None,
+        "reference": None,
+        "note": req.note,
+    }
+
+
+def assess(
+    spec: Spec,
+    checks: Sequence[dict[str, Any]],
+    notices: Sequence[dict[str, Any]],
+    catalogue: Sequence[Requirement] | None = None,
+) -> list[dict[str, Any]]:
+    """One status for every requirement and component (module docstring).
+
+    Parameters
+    ----------
+    spec :
+        The validated input (components, their fields, the declared scope).
+    checks :
+        The check records of the verdict (``id`` = component/key, ``passed``, ``utilisation``,
+        ``margin``).
+    notices :
+        The verdict's notices; a component's 'not evaluated' or 'out of scope' notice is the reason of its
+        rows that have no check record.
+    catalogue :
+        The requirements (default :func:`requirements_catalogue` of the spec's rule set).
+
+    Returns
+    -------
+    list of dict
+        The rows, in catalogue order and line order within a requirement (docs/results-contract.md).
+    """
+    reqs = requirements_catalogue(spec.vessel.rules) if catalogue is None else catalogue
+    by_id = {c["id"]: c for c in checks}
+    problems: dict[str, list[str]] = {}
+    for n in notices:
+        if n.get("component") and n.get("kind") in ("not evaluated", "out of scope"):
+            problems.setdefault(str(n["component"]), []).append(str(n["message"]))
+    rows: list[dict[str, Any]] = []
+    for req in reqs:
+        found = _components(spec, req.applies_to)
+        if req.sections is not None:
+            found = [c for c in found if getattr(c[2], "section", None) in req.sections]
+        if not found:
+            row = _row(req, None, req.applies_to, None)
+            row["status"] = NOT_APPLICABLE
+            what = KIND_LABEL.get(req.applies_to, req.applies_to)
+            if req.sections is not None:
+                what = f"{' or '.join(req.sections)} shaft section"
+            row["reason"] = f"the line has no {what}"
+            rows.append(row)
+            continue
+        for index, name, element in found:
+            rows.append(_assess_one(spec, req, index, name, element, by_id, problems))
+    return rows
+
+
+def _assess_one(
+    spec: Spec,
+    req: Requirement,
+    index: int | None,
+    name: str | None,
+    element: Any,
+    by_id: dict[str, dict[str, Any]],
+    problems: dict[str, list[str]],
+) -> dict[str, Any]:
+    row = _row(req, name, req.applies_to, index)
+    declared = _declared(spec, req, name)
+    records = [by_id[f"{name}/{k}"] for k in req.checks if f"{name}/{k}" in by_id]
+    if req.outside_tool is not None:
+        row["status"] = OUTSIDE_SCOPE
+        row["reason"] = req.outside_tool
+        if declared is not None:
+            row["answered_by"], row["reference"] = declared.by, declared.reference
+        return row
+    if records:
+        row["checks"] = [c["id"] for c in records]
+        worst = max(records, key=lambda c: c["utilisation"])
+        row["utilisation"], row["margin"] = worst["utilisation"], worst["margin"]
+        failed = [c for c in records if not c["passed"]]
+        if failed:
+            row["status"] = FAIL
+            if declared is not None:
+                row["reason"] = (
+                    f"declared answered elsewhere (by {declared.by}), but the check made here fails"
+                )
+            return row
+        if req.inconclusive_pass is None:
+            row["status"] = PASS
+            return row
+        if declared is None:
+            row["status"] = NOT_CHECKED
+            row["reason"] = f"the check passes but does not settle the requirement: {req.inconclusive_pass}"
+            return row
+    if declared is not None:
+        row["status"] = OUTSIDE_SCOPE
+        row["reason"] = "declared in the spec's scope as answered elsewhere"
+        row["answered_by"], row["reference"] = declared.by, declared.reference
+        return row
+    if req.condition == "notched" and not float(getattr(element, "alpha_t", 1.0)) > 1.0:
+        row["status"] = NOT_APPLICABLE
+        row["reason"] = (
+            "alpha_t = 1: no stress concentration declared for this section (give alpha_t where it has a "
+            "keyway, shoulder, radial hole or shrink fit)"
+        )
+        return row
+    row["status"] = NOT_CHECKED
+    if req.not_evaluated is not None:
+        row["reason"] = f"not evaluated by shaftcheck: {req.not_evaluated}"
+        return row
+    missing = [element_path(spec, index, name, p) for p in req.inputs if _resolve(spec, element, p) is None]
+    if missing:
+        row["missing"] = missing
+        row["reason"] = "missing input: " + ", ".join(missing)
+        return row
+    if name in problems:
+        row["reason"] = "; ".join(problems[name])
+        return row
+    row["reason"] = "no check record was produced for it (see the verdict's notices)"
+    return row
+
+
+def summary_counts(rows: Sequence[dict[str, Any]]) -> dict[str, int]:
+    """Rows per status, every status present (0 when none)."""
+    out = dict.fromkeys(STATUSES, 0)
+    for r in rows:
+        out[r["status"]] += 1
+    return out
