@@ -32,6 +32,9 @@
 #     resonant ice response (about 2 x Q_max plus the mean torque in our linear estimate at 507 rpm).
 #   * Cardan joints: heavy-series joints of 285 mm flange size (illustrative maker's data): yokes
 #     0.45 kg*m^2 each, spider 0.012/0.012/0.024 kg*m^2, T_rated 28 kN*m, T_peak 90 kN*m.
+#   * Propeller fitting: keyless on the taper, push-up chosen for a friction torque of 110 kN*m at 0 deg C
+#     with the rule's steel-bronze friction coefficient 0.13 (UR I3 Rev.2 306): 2.5 x the ~44 kN*m peak ice
+#     torque of the propeller shaft that the full scan gives, against the 2.0 x Q_peak the rule asks.
 #   * Tilt of the driven shaft at the second joint: J_beta = 1100 kg*m^2 (propeller 300 kg at 1.75 m, shaft,
 #     flange and the resiliently mounted bearing housing), k_beta = 2.8 MN*m/rad so that the tilt mode sits
 #     at sqrt(k_beta/J_beta)/(2 pi) = 8.0 Hz, below the lowest excitation in the range (joint order 2 at
@@ -75,6 +78,9 @@ propeller:
     thickness: 0.055 m
     uts: 590 MPa                         # nickel-aluminium bronze
     yield: 245 MPa
+  fitting:                               # keyless (oil-injection) fitting on the shaft taper
+    kind: keyless
+    friction_torque: 110 kN*m            # at 0 deg C, from the push-up (see the header)
 
 prime_mover:
   kind: electric_motor

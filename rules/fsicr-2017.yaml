@@ -547,8 +547,19 @@ requirements:
     status: VERIFIED
     applies_to: line
     not_evaluated: >-
-      needs the connection designs (shrink fits, bolts, flanges, propeller fitting), which the input format
-      does not hold yet; submit them separately (declare them under scope)
+      needs the connection designs (shrink fits, bolts, flanges), which the input format does not hold
+      yet; submit them separately (declare them under scope)
+  - id: propeller-fitting
+    title: "Propeller fitting: friction capacity at 0 C >= 2.0 Q_peak (UR I3 Rev.2 criterion; FSICR gives none)"
+    clause: "KR Ch 2 306 (UR I3 Rev.2, applied under FSICR 606.4)"
+    status: VERIFIED
+    applies_to: propeller
+    condition: keyless
+    checks: [propeller-fitting]
+    inputs: [propeller.fitting.friction_torque]
+    note: >-
+      FSICR 2017 606.4 names shafting components but gives no fitting criterion; the UR I3 Rev.2 one is
+      applied and labelled so. The friction torque at 0 C is the designer's push-up calculation.
   - id: coupling-peak
     title: "Elastic couplings: Q_peak < 0.8 T_Kmax (UR I3 Rev.2 criterion; FSICR gives none)"
     clause: "KR Ch 2 306.5(7) (UR I3 Rev.2, applied under FSICR 606.4)"

@@ -633,13 +633,17 @@ requirements:
     checks: [fex-bending]
     inputs: [d, material.yield, propeller.blade_root]
   - id: propeller-fitting
-    title: "Propeller fitting: friction capacity at 0 C >= 2.0 Q_peak (keyless)"
+    title: "Propeller fitting: friction capacity at 0 C >= 2.0 Q_peak (keyless; key mounting not permitted)"
     clause: "KR Ch 2 306 (connections)"
     status: VERIFIED
     applies_to: propeller
-    not_evaluated: >-
-      needs the rated friction torque or the push-up data of the fitting, which the input format does not
-      hold yet; submit the fitting calculation separately (declare it under scope)
+    condition: keyless
+    checks: [propeller-fitting]
+    inputs: [propeller.fitting.friction_torque]
+    note: >-
+      The friction torque at 0 C is the designer's push-up calculation with the rule's friction
+      coefficient (propeller_fitting_friction); shaftcheck compares it with 2.0 Q_peak of the propeller
+      shaft and does not check the push-up itself.
   - id: shaft-connections
     title: "Shaft connections: shrink fits S 1.8, ream-fitted bolts 1.9, pins 1.5, splines 1.5; flange proportions"
     clause: "KR Ch 2 306 (connections)"

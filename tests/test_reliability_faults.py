@@ -440,9 +440,10 @@ def test_ctrl_c_in_a_process_pool_scan_caches_running_units_and_stops_workers(gr
 SCOPE = """scope:
   elsewhere:
 """ + "".join(
-    # the main example's open requirements, and F_ex and the joint's peak rating (no blade root, no T_peak)
+    # the main example's open requirements, and what this spec leaves out: the blade root (F_ex), the
+    # propeller fitting and the joint's ratings
     f"    - {{requirement: {r}, by: the test suite}}\n"
-    for r in (*TUG_NOT_CHECKED, "shaft-blade-failure", "cardan-peak")
+    for r in (*TUG_NOT_CHECKED, "shaft-blade-failure", "propeller-fitting", "cardan-peak", "cardan-rated")
 )
 CLI_SPEC = (
     edit(

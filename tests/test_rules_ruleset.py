@@ -286,7 +286,7 @@ def test_every_shipped_requirement_is_well_formed() -> None:
     keys = {
         "fsicr-yield", "fsicr-fatigue", "fex-bending", "coupling-peak", "coupling-fatigue-T_Kmax1",
         "coupling-fatigue-T_KV", "coupling-fatigue-delta_T_Kmax", "clutch-static-friction", "ur-i3-torsion",
-        "ur-i3-torsion-notched", "m68-tau-c", "cardan-peak",
+        "ur-i3-torsion-notched", "m68-tau-c", "cardan-peak", "cardan-rated", "propeller-fitting",
     }  # fmt: skip
     models = {
         "shaft": schema.ShaftElement,

@@ -161,6 +161,9 @@ def test_tug_checks_against_hand_computation(tug):
         "UJ2/cardan-peak",
         "propeller shaft/m68-tau-c",
         "propeller shaft/fex-bending",
+        "propeller/propeller-fitting",
+        "UJ1/cardan-rated",
+        "UJ2/cardan-rated",
     }
     # FSICR 2017 606.4 (our reading, docs/rules.md decision 9): tau = 16 Q / (pi d^3) against
     # sigma_y/sqrt(3)/1.3; propeller shaft d = 150 mm, yield 650 MPa, Q_peak = 42 kN*m:
@@ -384,7 +387,7 @@ def test_failed_grid_point_is_analysis_failed(tug):
     assert ev.verdict["status"] == "analysis failed" and ev.exit_code == 3
     assert ev.verdict["analysis_failures"] == 1
     assert any(n["kind"] == "analysis" and n["severity"] == "error" for n in ev.verdict["notices"])
-    assert len(ev.checks) == 11  # still evaluated over the points that ran
+    assert len(ev.checks) == 14  # still evaluated over the points that ran
 
 
 def test_nothing_checkable_is_not_compliant():
@@ -393,6 +396,7 @@ def test_nothing_checkable_is_not_compliant():
         ((_kind, el),) = it.items()
         for key in ("material", "T_KN", "T_Kmax", "T_rated", "T_peak", "ck"):
             el.pop(key, None)
+    d["propeller"].pop("fitting")
     spec, line, plan = model_of(d)
     ev = evaluate(spec, line, plan, synthetic_scan(plan, line, TUG_PEAKS))
     assert ev.checks == [] and ev.verdict["status"] == "not compliant" and ev.exit_code == 1
@@ -508,7 +512,8 @@ def test_junit_failure_message_and_diff_flip(tug_scoped):
     )
     assert [f["id"] for f in d["flips"]] == ["elastic coupling/coupling-peak"]
     changed = {c["id"]: c for c in d["changed"]}
-    assert set(changed) == {"elastic coupling/coupling-peak", "UJ1/cardan-peak"}  # UJ1 follows the coupling
+    # UJ1 follows the coupling (its peak, and its steady torque, the largest of its springs)
+    assert set(changed) == {"elastic coupling/coupling-peak", "UJ1/cardan-peak", "UJ1/cardan-rated"}
     assert changed["elastic coupling/coupling-peak"]["demand_relative_change"] == pytest.approx(61 / 40 - 1)
     back = diff_results(worse, good)
     assert back["exit_code"] == 0 and back["flips"][0]["direction"] == "fail->pass"
@@ -585,7 +590,7 @@ def test_every_requirement_of_the_tug_has_one_status_and_the_reasons_name_the_in
     # the verdict follows: incomplete, exit 4, with the counts
     assert ev.verdict["status"] == "incomplete" and ev.exit_code == 4
     assert ev.verdict["requirements"] == {
-        "pass": 10,
+        "pass": 13,
         "fail": 0,
         "not applicable": 2,
         "not checked": 8,
@@ -687,3 +692,32 @@ def test_diff_shows_requirement_changes_and_lost_coverage_is_a_regression(tug):
     (row,) = lost["requirements"]
     assert (row["old"], row["new"], row["coverage_lost"]) == ("pass", "not checked", True)
     assert "T_KV" in row["reason"] and lost["regressions"] == 1 and lost["exit_code"] == 1
+
+
+def test_propeller_fitting_and_cardan_rated_torque_against_hand_values(tug):
+    spec, line, plan = tug
+    ev = evaluate(spec, line, plan, synthetic_scan(plan, line, TUG_PEAKS, vib_amp=500.0))
+    c = by_id(ev)
+    # UR I3 Rev.2 306 (applied under FSICR): 2.0 * Q_peak of the propeller shaft = 2 * 42 = 84 kN*m
+    # against the example's 110 kN*m friction torque at 0 deg C
+    fit = c["propeller/propeller-fitting"]
+    assert (fit["demand"], fit["capacity"], fit["passed"]) == (84e3, 110e3, True)
+    assert fit["details"]["spring"] == "propeller shaft" and "FSICR 2017 gives no criterion" in fit["note"]
+    # maker's rated torque against the largest steady |T| of the springs at the joint: synthetic_scan's
+    # steady state is 0.3*peak +- vib_amp, and UJ1 sits between the coupling (40) and the tube (44 kN*m):
+    # 0.3*44 + 0.5 = 13.7 kN*m against T_rated 28 kN*m (maker's data, not a class rule)
+    r1 = c["UJ1/cardan-rated"]
+    assert r1["demand"] == pytest.approx(13.7e3, rel=1e-12) and r1["capacity"] == 28e3
+    assert not r1["class_rule"] and r1["worst"]["case"] is None and r1["details"]["spring"] == "cardan tube"
+    # a flange-mounted propeller: the fitting requirement does not apply, and says why
+    d = example("polar_tug.yaml")
+    d["propeller"]["fitting"] = {"kind": "flange"}
+    spec2, line2, plan2 = model_of(d)
+    rows = rows_by_id(evaluate(spec2, line2, plan2, synthetic_scan(plan2, line2, TUG_PEAKS)))
+    row = rows["propeller-fitting/propeller"]
+    assert row["status"] == "not applicable" and "flange-mounted" in row["reason"]
+    # too small a friction torque fails: 84 kN*m > 80 kN*m
+    d["propeller"]["fitting"] = {"kind": "keyless", "friction_torque": "80 kN*m"}
+    spec3, line3, plan3 = model_of(d)
+    ev3 = evaluate(spec3, line3, plan3, synthetic_scan(plan3, line3, TUG_PEAKS))
+    assert rows_by_id(ev3)["propeller-fitting/propeller"]["status"] == "fail" and ev3.exit_code == 1

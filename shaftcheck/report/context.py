@@ -1359,6 +1359,15 @@ class DossierBuilder:
             for key in ("T_rated", "T_peak", "T_Kmax", "T_KN"):
                 if det.get(key) is not None:
                     rows.append([key, f"{knm(det[key])} kN·m"])
+            if det.get("Q_steady_max") is not None:
+                rows.append(["largest steady torque", f"{knm(det['Q_steady_max'])} kN·m (before the ice)"])
+            if det.get("friction_torque") is not None:
+                rows.append(
+                    [
+                        "fitting friction torque at 0 °C",
+                        f"{knm(det['friction_torque'])} kN·m (propeller.fitting.friction_torque)",
+                    ]
+                )
             for key in ("C_K", "C_D", "alpha_t", "n_ice", "blades", "section"):
                 if det.get(key) is not None:
                     rows.append([key, num(det[key]) if not isinstance(det[key], str) else det[key]])

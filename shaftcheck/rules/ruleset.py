@@ -122,7 +122,7 @@ class _Requirement(BaseModel):
     status: Status
     applies_to: Literal["shaft", "coupling", "clutch", "gear", "cardan", "propeller", "line"]
     sections: list[str] | None = None
-    condition: Literal["notched"] | None = None
+    condition: Literal["notched", "keyless"] | None = None
     checks: list[str] = Field(default_factory=list)
     inputs: list[str] = Field(default_factory=list)
     not_evaluated: str | None = None
@@ -300,7 +300,8 @@ class Requirement:
 
     ``applies_to`` is the kind of component it is stated for (``shaft``, ``coupling``, ``clutch``,
     ``gear``, ``cardan``, ``propeller`` or ``line``); ``sections`` narrows shafts to their ``section``;
-    ``condition`` ``notched`` to shaft sections with a stress concentration (alpha_t > 1); ``inputs``
+    ``condition`` ``notched`` to shaft sections with a stress concentration (alpha_t > 1), ``keyless`` to a
+    propeller not declared flange-mounted; ``inputs``
     are the fields of the component's spec element (dotted, e.g. ``material.yield``) the checks need;
     ``inconclusive_pass`` says why a passing check does not settle the requirement (a failing one
     does).
@@ -705,6 +706,12 @@ MAKER_REQUIREMENTS: tuple[Requirement, ...] = (
         "Cardan joints: largest transmitted torque <= the maker's peak rating T_peak",
         checks=("cardan-peak",),
         inputs=("T_peak",),
+    ),
+    _maker_requirement(
+        "cardan-rated",
+        "Cardan joints: largest steady torque over the speed range <= the maker's rated torque T_rated",
+        checks=("cardan-rated",),
+        inputs=("T_rated",),
     ),
     _maker_requirement(
         "cardan-fatigue",

@@ -174,6 +174,29 @@ class BladeRoot(StrictModel):
         return self
 
 
+class PropellerFitting(StrictModel):
+    """How the propeller is fitted to its shaft, for the fitting requirement of UR I3 Rev.2 306."""
+
+    kind: Literal["keyless", "flange"] = Field(
+        description="keyless (shrink) fitting on a taper, or a flange-mounted propeller (its bolts are a "
+        "shaft connection); key mounting is not permitted for ice-class propellers (UR I3 Rev.2 306)"
+    )
+    friction_torque: Torque | None = Field(
+        default=None,
+        gt=0,
+        description="keyless fitting: the friction torque it transmits at 0 deg C (from the push-up "
+        "calculation with the rule's friction coefficient) [N*m]",
+    )
+
+    @model_validator(mode="after")
+    def _flange_has_no_friction(self) -> PropellerFitting:
+        if self.kind == "flange" and self.friction_torque is not None:
+            _raise_if(
+                [(("friction_torque",), "a flange-mounted propeller has no friction fitting (kind: keyless)")]
+            )
+        return self
+
+
 # plausible shaft geometry: outside it the number is almost certainly in the wrong unit (a bare number
 # is read in m); the largest propulsion shafts are below 1.5 m in diameter
 SHAFT_DIAMETER_MAX = 3.0  # m
@@ -211,6 +234,9 @@ class Propeller(StrictModel):
         default=None, gt=0, description="hydrodynamic propeller torque at rated speed, free running [N*m]"
     )
     blade_root: BladeRoot | None = Field(default=None, description="root section, for the blade failure load")
+    fitting: PropellerFitting | None = Field(
+        default=None, description="how the propeller is fitted to its shaft (fitting requirement)"
+    )
 
     @model_validator(mode="after")
     def _hub_smaller(self) -> Propeller:

@@ -762,6 +762,8 @@ def evaluate(
 
     checks += m68_checks(line, scan, m68, notices)
     checks += blade_failure_checks(spec, line, rules, ur_i3, notices)
+    checks += propeller_fitting_checks(spec, line, peaks, ur_i3, baltic_note)
+    checks += cardan_rated_checks(line, scan)
     return finish()
 
 
@@ -896,6 +898,72 @@ def blade_failure_checks(
             "spring": line.springs[i].name,
         }
         out.append(check_record(r, "fex-bending", part.name, "shaft", None, True, details, note))
+    return out
+
+
+def propeller_fitting_checks(
+    spec: Spec,
+    line: ShaftLine,
+    peaks: dict[int, tuple[float, dict[str, Any]] | None],
+    ur_i3: RuleSet,
+    note: str | None,
+) -> list[dict[str, Any]]:
+    """A keyless propeller fitting: its friction torque at 0 deg C against 2.0 Q_peak of the spring on the
+    propeller (UR I3 Rev.2, KR Ch 2 306; under FSICR 2017 applied and labelled by ``note``)."""
+    fit = spec.propeller.fitting
+    if fit is None or fit.kind != "keyless" or fit.friction_torque is None:
+        return []  # the requirement row names what is missing, or why it does not apply
+    body = line.propeller.body
+    cand = [(peaks[i], i) for i in qty.adjacent_springs(line, (body,)) if peaks.get(i) is not None]
+    if not cand:
+        return []
+    (q, worst), i = max(cand, key=lambda t: t[0][0])
+    r = al.check_propeller_fitting(q, fit.friction_torque, ur_i3)
+    details = {"Q_peak": q, "spring": line.springs[i].name, "friction_torque": fit.friction_torque}
+    node = spec.propeller.node
+    return [check_record(r, "propeller-fitting", node, "propeller", worst, True, details, note)]
+
+
+def cardan_rated_check(q_steady: float, t_rated: float) -> CheckResult:
+    """Cardan joint: the largest steady torque next to the joint against the maker's rated (continuous)
+    torque [N*m]. Maker's data, not a class rule."""
+    return make_check(
+        "Cardan joint steady torque (maker's rated torque)",
+        abs(q_steady),
+        t_rated,
+        "N*m",
+        "max |T| of the steady state before the ice, over the speed range, <= T_rated",
+        MAKER_CLAUSE,
+        MAKER_RULESET,
+        MAKER_STATUS,
+    )
+
+
+def cardan_rated_checks(line: ShaftLine, scan: ScanResult) -> list[dict[str, Any]]:
+    """Every Cardan joint with a T_rated: the largest |torque| of the periodic steady state before the
+    ice (mean and vibratory torque, every scanned speed and inclination) of the springs at the joint."""
+    out: list[dict[str, Any]] = []
+    for jt in line.joints:
+        if jt.T_rated is None:
+            continue  # the requirement row names the missing rating
+        best: tuple[float, int, int, int] | None = None
+        for i in qty.adjacent_springs(line, (jt.input_body, jt.output_body)):
+            steady = np.maximum(np.abs(scan.vib_max[..., i]), np.abs(scan.vib_min[..., i]))  # [C, S, B]
+            steady = np.where(scan.ok, steady, -1.0).max(axis=0)  # the cases share the steady state
+            s, b = np.unravel_index(int(np.argmax(steady)), steady.shape)
+            if steady[s, b] >= 0 and (best is None or steady[s, b] > best[0]):
+                best = (float(steady[s, b]), i, int(s), int(b))
+        if best is None:
+            continue
+        q, i, s, b = best
+        r = cardan_rated_check(q, jt.T_rated)
+        details = {"Q_steady_max": q, "spring": line.springs[i].name, "T_rated": jt.T_rated}
+        point = qty.grid_point(scan, None, s, b, None)
+        note = (
+            "maker's data, not a class rule: the rated torque is the joint's continuous rating; the ice "
+            "transient is checked against T_peak"
+        )
+        out.append(check_record(r, "cardan-rated", jt.name, "cardan", point, False, details, note))
     return out
 
 

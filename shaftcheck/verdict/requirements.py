@@ -217,6 +217,11 @@ def _assess_one(
         row["reason"] = "declared in the spec's scope as answered elsewhere"
         row["answered_by"], row["reference"] = declared.by, declared.reference
         return row
+    fitting = getattr(element, "fitting", None)
+    if req.condition == "keyless" and fitting is not None and fitting.kind == "flange":
+        row["status"] = NOT_APPLICABLE
+        row["reason"] = "flange-mounted propeller: its bolts are a shaft connection, not a friction fitting"
+        return row
     if req.condition == "notched" and not float(getattr(element, "alpha_t", 1.0)) > 1.0:
         row["status"] = NOT_APPLICABLE
         row["reason"] = (
