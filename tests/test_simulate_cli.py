@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -55,8 +56,9 @@ def test_speed_phase_and_beta_take_units_as_the_spec_does(spec_file: Path) -> No
     # 0.5 rad = 28.6479 deg; 47.1238898 rad/s = 450.000 rpm (to the digits given)
     code, rad = simulate(spec_file, "--speed", "47.12388980384690 rad/s", "--phase", "0.5 rad", "--beta", "5")
     assert code == 0, rad
-    assert rad["point"]["speed_rpm"] == pytest.approx(450.0, rel=1e-14)
-    assert rad["point"]["phase_deg"] == pytest.approx(math.degrees(0.5), rel=1e-14)
+    # --json writes 12 significant digits (shaftcheck.numbers)
+    assert rad["point"]["speed_rpm"] == pytest.approx(450.0, rel=1e-12)
+    assert rad["point"]["phase_deg"] == pytest.approx(math.degrees(0.5), rel=1e-11)
 
 
 @pytest.mark.parametrize(
@@ -114,6 +116,7 @@ def test_plot_signs_and_legend_follow_the_dossier(spec_file: Path, tmp_path: Pat
 
 def test_json_gives_extrema_with_times_means_and_minimum_speeds(spec_file: Path) -> None:
     from shaftcheck.model import build_model
+    from shaftcheck.numbers import significant as sig
     from shaftcheck.pipeline import simulate_point
     from shaftcheck.spec import load_spec
 
@@ -122,21 +125,23 @@ def test_json_gives_extrema_with_times_means_and_minimum_speeds(spec_file: Path)
     spec = load_spec(spec_file)
     tr = simulate_point(spec, build_model(spec), 1, 450.0, 0.0, None)
     peaks = d["peaks"]
+    # --json writes every number with 12 significant digits (shaftcheck.numbers): the values of the
+    # run, rounded so, are what it must print (rounding is monotone, so the envelope inequalities hold)
     for i, name in enumerate(tr.spring_names):
         s, col = peaks["springs"][name], tr.spring_torque[:, i]
         # the times are those of the step values' extrema; the envelope (Hermite) is at least as large
-        assert s["time_of_max"] == float(tr.t[np.argmax(col)]) and s["max"] >= col.max()
-        assert s["time_of_min"] == float(tr.t[np.argmin(col)]) and s["min"] <= col.min()
+        assert s["time_of_max"] == sig(float(tr.t[np.argmax(col)])) and s["max"] >= sig(col.max())
+        assert s["time_of_min"] == sig(float(tr.t[np.argmin(col)])) and s["min"] <= sig(col.min())
         # trapezoidal time average, by hand
         mean = float(np.sum(0.5 * (col[1:] + col[:-1]) * np.diff(tr.t)) / (tr.t[-1] - tr.t[0]))
-        assert s["mean"] == pytest.approx(mean, rel=1e-12) and s["min"] < s["mean"] < s["max"]
+        assert s["mean"] == pytest.approx(mean, rel=1e-11) and s["min"] < s["mean"] < s["max"]
     uj2 = peaks["beta_deg"]["UJ2"]
-    assert uj2["time_of_max"] == float(tr.t[np.argmax(tr.beta_deg[:, 0])])
+    assert uj2["time_of_max"] == sig(float(tr.t[np.argmax(tr.beta_deg[:, 0])]))
     prop, motor = tr.body_speed_rpm[:, -1], tr.body_speed_rpm[:, 0]
-    assert peaks["propeller_speed_min_rpm"] == prop.min() < 450.0
-    assert peaks["propeller_speed_min_time_s"] == float(tr.t[np.argmin(prop)])
-    assert peaks["prime_mover_speed_min_rpm"] == motor.min()
-    assert peaks["prime_mover_torque_max"] == tr.motor_torque.max()
+    assert peaks["propeller_speed_min_rpm"] == sig(prop.min()) < 450.0
+    assert peaks["propeller_speed_min_time_s"] == sig(float(tr.t[np.argmin(prop)]))
+    assert peaks["prime_mover_speed_min_rpm"] == sig(motor.min())
+    assert peaks["prime_mover_torque_max"] == sig(tr.motor_torque.max())
 
 
 def test_json_gives_the_steady_state_envelope_before_the_ice(spec_file: Path) -> None:
@@ -161,3 +166,22 @@ def test_json_gives_the_steady_state_envelope_before_the_ice(spec_file: Path) ->
     # saved and loaded with the result
     again = type(tr).from_dict(tr.to_dict())
     assert np.array_equal(again.steady_max, tr.steady_max) and again.steady_max.size == len(tr.spring_names)
+
+
+def test_json_numbers_carry_no_representation_noise(spec_file: Path) -> None:
+    # a 3 deg inclination and a speed in rad/s converted back are written as 3 and 450, not as
+    # 3.0000000000000004 and 450.00000000000006 (12 significant digits, shaftcheck.numbers)
+    from shaftcheck.numbers import significant
+
+    assert significant(math.degrees(math.radians(3.0))) == 3.0
+    assert significant(750.0000000000001) == 750.0 and significant(-0.30000000000000004) == -0.3
+    assert significant(0.0) == 0.0 and significant(1.23456789012345e-300) == 1.23456789012e-300
+    code, d = simulate(spec_file, "--speed", "47.12388980384689 rad/s", "--beta", "3 deg")
+    assert code == 0, d
+    assert d["point"]["speed_rpm"] == 450.0
+
+    def digits(number: str) -> int:
+        return len(number.split("e")[0].lstrip("-").replace(".", "").lstrip("0"))
+
+    noisy = [m for m in re.findall(r"-?\d+\.\d+(?:e-?\d+)?", json.dumps(d)) if digits(m) > 12]
+    assert noisy == []

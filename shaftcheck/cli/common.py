@@ -51,8 +51,14 @@ def _jsonable(obj: Any) -> Any:
 
 
 def print_json(data: Any) -> None:
-    """Print ``data`` as JSON on stdout (for --json)."""
-    sys.stdout.write(json.dumps(data, indent=2, default=_jsonable, allow_nan=False) + "\n")
+    """Print ``data`` as JSON on stdout (for --json), floats with 12 significant digits as in
+    results.json (:mod:`shaftcheck.numbers`)."""
+    from shaftcheck.numbers import rounded
+
+    # objects become JSON data first (to_dict, numpy), so that every float of them is rounded too
+    plain = json.loads(json.dumps(data, default=_jsonable, allow_nan=False))
+    text = json.dumps(rounded(plain), indent=2, allow_nan=False)
+    sys.stdout.write(text + "\n")
     sys.stdout.flush()
 
 

@@ -27,6 +27,7 @@ from shaftcheck.atomic import write_text
 from shaftcheck.model.campbell import CampbellResult
 from shaftcheck.model.modes import ModalResult, body_speed_factors
 from shaftcheck.model.shaftline import ShaftLine
+from shaftcheck.numbers import significant
 from shaftcheck.scan.plan import ScanPlan
 from shaftcheck.scan.result import ScanResult
 from shaftcheck.spec.schema import Spec
@@ -44,8 +45,9 @@ SUMMARY_TABLE_STEP = 2.0 * math.pi / 7200.0  # 0.05 deg: puts every pulse edge o
 
 
 def plain(obj: Any, path: str = "") -> Any:
-    """``obj`` as plain JSON data (dict/list/str/int/float/bool/None); ValueError naming the place of
-    any NaN or infinity (results.json never holds one)."""
+    """``obj`` as plain JSON data (dict/list/str/int/float/bool/None), every float rounded to 12
+    significant digits (:mod:`shaftcheck.numbers`); ValueError naming the place of any NaN or infinity
+    (results.json never holds one)."""
     if isinstance(obj, dict):
         return {str(k): plain(v, f"{path}.{k}") for k, v in obj.items()}
     if isinstance(obj, list | tuple):
@@ -60,7 +62,7 @@ def plain(obj: Any, path: str = "") -> Any:
         v = float(obj)
         if not math.isfinite(v):
             raise ValueError(f"non-finite number {v!r} at {path or '<root>'} of the results document")
-        return v
+        return significant(v)  # 12 significant digits: no representation noise (shaftcheck.numbers)
     if obj is None or isinstance(obj, str):
         return obj
     if isinstance(obj, Path):
