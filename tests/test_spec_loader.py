@@ -690,3 +690,12 @@ def test_scope_declaration_is_read_and_its_requirements_and_components_are_check
     assert "did you mean 'bearings-blade-failure'" in msgs["scope.elsewhere.0.requirement"]
     assert "'UJ9' is not the name of a line element" in msgs["scope.elsewhere.1.components.0"]
     assert "already declared by scope.elsewhere[1]" in msgs["scope.elsewhere.2.requirement"]
+
+
+def test_shaft_shorter_than_its_diameter_is_a_warning_at_its_diameter() -> None:
+    # length 100 mm meant 100 mm, d 150 mm: possible (a collar), more often a unit slip; warned, located
+    spec, issues = validate_text(mutate("length: 1.5 m", "length: 0.1 m"), "w.yaml")
+    assert spec is not None
+    (w,) = [i for i in issues if "exceeds its length" in i.message]
+    assert (w.path, w.line, w.severity) == ("line.4.shaft.d", 35, "warning")
+    assert "diameter 150 mm exceeds its length 100 mm" in w.message

@@ -39,6 +39,7 @@ def spec_warnings(spec: Spec) -> list[tuple[Loc, str]]:
         torque_curve_power,
         propeller_torque,
         shafts_without_material,
+        stubby_shafts,
         unused_joint_data,
     ):
         out.extend(check(spec))
@@ -313,6 +314,23 @@ def shafts_without_material(spec: Spec) -> list[tuple[Loc, str]]:
                 (
                     ("line", i, "shaft"),
                     f"shaft {sh.name!r} has no material: {what}it cannot be checked against the rules",
+                )
+            )
+    return out
+
+
+def stubby_shafts(spec: Spec) -> list[tuple[Loc, str]]:
+    """A shaft section whose diameter exceeds its length: possible (a flange, a collar), but more often a
+    length or a diameter in the wrong unit (a number without a unit is read in m)."""
+    out: list[tuple[Loc, str]] = []
+    for i, item in enumerate(spec.line):
+        sh = item.shaft
+        if sh is not None and sh.d is not None and sh.length is not None and sh.d > sh.length:
+            out.append(
+                (
+                    ("line", i, "shaft", "d"),
+                    f"shaft {sh.name!r}: its diameter {sh.d * 1e3:g} mm exceeds its length "
+                    f"{sh.length * 1e3:g} mm; check the units (a number without a unit is read in m)",
                 )
             )
     return out
