@@ -241,5 +241,6 @@ requirements:
     checks: [m68-tau-c]
     inputs: [d, material.uts]
     inconclusive_pass: >-
-      the model has no propeller blade-rate excitation (the input format has no field for it yet), so
-      tau_v holds the Cardan-joint and prime-mover orders only; a failure is conclusive, a pass is not
+      no propeller blade-rate excitation is given (propeller.harmonics), so tau_v holds the Cardan-joint
+      and prime-mover orders only; a failure is conclusive, a pass is not
+    settled_by: [propeller.harmonics]

@@ -675,6 +675,7 @@ def build_model(spec: Spec) -> ShaftLine:
         rated_speed=mcr,
         bollard_speed=bollard,
         distance_to_joint=pr.distance_to_joint,
+        harmonics=tuple((h.order, h.amplitude, h.phase) for h in pr.harmonics),
     )
 
     # undamped model: mass check, total inertia, reference frequency

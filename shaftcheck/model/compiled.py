@@ -167,4 +167,5 @@ def system_arrays(line: ShaftLine) -> S.SystemArrays:
         harmonics=np.ascontiguousarray(harm),
         beta_mask=beta_mask,
         names=names,
+        prop_harmonics=np.ascontiguousarray(np.array(line.propeller.harmonics, dtype=float).reshape(-1, 3)),
     )

@@ -132,6 +132,8 @@ class PropellerModel:
     rated_speed: float  # rad/s, propeller speed at MCR
     bollard_speed: float | None  # rad/s
     distance_to_joint: float | None  # m
+    # blade-rate excitation: (order per propeller revolution, amplitude N*m at rated speed, phase rad)
+    harmonics: tuple[tuple[float, float, float], ...] = ()
 
 
 @dataclass(frozen=True)

@@ -741,6 +741,18 @@ class DossierBuilder:
                 ),
             ],
         ]
+        rows.append(
+            [
+                "blade-rate excitation",
+                "; ".join(
+                    f"order {num(o)}: {knm(a)} kN·m at n0 (∝ (n/n0)²), phase {deg(ph, 3)}°"
+                    for o, a, ph in pr["harmonics"]
+                )
+                if pr.get("harmonics")
+                else "none given (propeller.harmonics): the steady state holds the Cardan-joint and "
+                "prime-mover orders only",
+            ]
+        )
         if pr.get("distance_to_joint"):
             rows.append(
                 [

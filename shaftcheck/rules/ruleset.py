@@ -127,6 +127,7 @@ class _Requirement(BaseModel):
     inputs: list[str] = Field(default_factory=list)
     not_evaluated: str | None = None
     inconclusive_pass: str | None = None
+    settled_by: list[str] = Field(default_factory=list)
     outside_tool: str | None = None
     note: str | None = None
 
@@ -140,6 +141,8 @@ class _Requirement(BaseModel):
             )
         if self.inconclusive_pass and not self.checks:
             raise ValueError("'inconclusive_pass' needs 'checks'")
+        if self.settled_by and not self.inconclusive_pass:
+            raise ValueError("'settled_by' needs 'inconclusive_pass'")
         return self
 
 
@@ -304,7 +307,7 @@ class Requirement:
     propeller not declared flange-mounted; ``inputs``
     are the fields of the component's spec element (dotted, e.g. ``material.yield``) the checks need;
     ``inconclusive_pass`` says why a passing check does not settle the requirement (a failing one
-    does).
+    does) unless the inputs of ``settled_by`` are given.
     """
 
     id: str
@@ -321,6 +324,7 @@ class Requirement:
     inputs: tuple[str, ...] = ()
     not_evaluated: str | None = None
     inconclusive_pass: str | None = None
+    settled_by: tuple[str, ...] = ()
     outside_tool: str | None = None
     note: str | None = None
 
@@ -392,6 +396,7 @@ class RuleSet:
                 inputs=tuple(r.inputs),
                 not_evaluated=r.not_evaluated,
                 inconclusive_pass=r.inconclusive_pass,
+                settled_by=tuple(r.settled_by),
                 outside_tool=r.outside_tool,
                 note=r.note,
             )

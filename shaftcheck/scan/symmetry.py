@@ -10,7 +10,7 @@ reference body):
   rho_in * Delta to be a multiple of pi (its input yoke's turn); a joint held at beta = 0 is a rigid
   connection (F(x, 0) = x) and needs nothing;
 * a prime-mover harmonic A sin(order theta + phase) needs order * rho_m * Delta to be a multiple of
-  2 pi;
+  2 pi, a blade-rate harmonic of the propeller order * rho_p * Delta;
 * the ice bending moment on a moving inclination, cos(psi_c) bend_c + sin(psi_c) bend_s with psi_c
   the propeller angle at the first impact, needs rho_p * Delta to be a multiple of 2 pi;
 * springs, dampers, gears, the propeller law, the torque-speed curve and the speed controller depend
@@ -94,8 +94,12 @@ def response_period(sysa: SystemArrays, coord_ratios: np.ndarray, phase_step: fl
     for order, amplitude, _phase in np.asarray(sysa.harmonics).reshape(-1, 3):
         if amplitude != 0.0:
             conditions.append((order * rho_m, 2 * math.pi))
+    rho_p = rho[int(sysa.load_i[L_PROP_BODY])]
+    for order, amplitude, _phase in np.asarray(sysa.prop_harmonics).reshape(-1, 3):
+        if amplitude != 0.0:
+            conditions.append((order * rho_p, 2 * math.pi))
     if int(sysa.load_i[L_BEND_COORD]) >= 0:
-        conditions.append((rho[int(sysa.load_i[L_PROP_BODY])], 2 * math.pi))
+        conditions.append((rho_p, 2 * math.pi))
     for k in range(1, n + 1):
         delta = k * phase_step
         if not _is_multiple(2 * math.pi, delta):

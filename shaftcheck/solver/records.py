@@ -133,6 +133,7 @@ class System(NamedTuple):
     global_damping: np.ndarray  # [n, n] N*m*s/rad, or [0, 0] for none
     torque_curve: np.ndarray  # [m, 2] (rad/s, N*m): the prime mover's largest torque
     harmonics: np.ndarray  # [h, 3] (order, N*m, rad) on the prime-mover body angle
+    prop_harmonics: np.ndarray  # [h, 3] (order, N*m at w0, rad) on the propeller body angle
     coord_flags: np.ndarray  # bool [2, n]
     motor_body: int
     prop_body: int

@@ -463,8 +463,9 @@ def _motor(sy, L, W, h):
 
 @_jit
 def _propeller(sy, ice, L, W, t):
-    """Hydrodynamic torque Q0 (w/w0)|w/w0| and the ice torque (against the rotation) on the propeller
-    body; the ice bending moment cos(psi_c) bend_c + sin(psi_c) bend_s on the inclination it drives."""
+    """Hydrodynamic torque Q0 (w/w0)|w/w0| with its blade-rate harmonics and the ice torque (against the
+    rotation) on the propeller body; the ice bending moment cos(psi_c) bend_c + sin(psi_c) bend_s on the
+    inclination it drives."""
     pb = sy.prop_body
     om, th, tau = L.body[OM, pb], L.body[TH, pb], L.body[TAU, pb]
     X = L.lane
@@ -478,6 +479,17 @@ def _propeller(sy, ice, L, W, t):
         Qi_[p] = 0.0
         My_[p] = 0.0
         tau[p] += Qh
+    # blade-rate excitation: A (w/w0)|w/w0| sin(order theta_p + phase), the amplitude A given at w0 and
+    # following the hydrodynamic torque's square law (part of the hydrodynamic torque)
+    ph = sy.prop_harmonics
+    for i in range(ph.shape[0]):
+        order, amp, phase = ph[i, 0], ph[i, 1], ph[i, 2]
+        for p in range(W):
+            x = om[p] * iw0
+            sarg, _ = sincos(order * th[p] + phase)
+            q = amp * x * abs(x) * sarg
+            Qh_[p] += q
+            tau[p] += q
     if not ice.on:
         return
     tab = ice.table

@@ -84,6 +84,9 @@ class SystemArrays:
     harmonics: np.ndarray  # float64 [h, 3] (order, amplitude N*m, phase rad) on the prime-mover body angle
     beta_mask: np.ndarray  # bool [n]
     names: dict[str, list[str]] = field(default_factory=dict)
+    # float64 [h, 3] (order per propeller revolution, amplitude N*m at the propeller's w0, phase rad) on
+    # the propeller body angle: the blade-rate excitation, scaled like the hydrodynamic torque
+    prop_harmonics: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
 
     @property
     def n(self) -> int:
@@ -108,6 +111,7 @@ class SystemArrays:
             self.harmonics,
             self.beta_mask,
             self.names,
+            self.prop_harmonics,
         )
 
     def with_loads(self, **values: float) -> SystemArrays:
@@ -130,6 +134,7 @@ class SystemArrays:
             self.harmonics,
             self.beta_mask,
             self.names,
+            self.prop_harmonics,
         )
 
     def record(self) -> System:
@@ -171,6 +176,7 @@ class SystemArrays:
             global_damping=self._global_damping_block(),
             torque_curve=np.ascontiguousarray(self.torque_curve, dtype=np.float64).reshape(-1, 2),
             harmonics=np.ascontiguousarray(self.harmonics, dtype=np.float64).reshape(-1, 3),
+            prop_harmonics=np.ascontiguousarray(self.prop_harmonics, dtype=np.float64).reshape(-1, 3),
             coord_flags=flags,
             motor_body=int(self.load_i[L_MOTOR_BODY]),
             prop_body=int(self.load_i[L_PROP_BODY]),

@@ -40,6 +40,7 @@ def spec_warnings(spec: Spec) -> list[tuple[Loc, str]]:
         propeller_torque,
         shafts_without_material,
         stubby_shafts,
+        propeller_harmonic_orders,
         unused_joint_data,
     ):
         out.extend(check(spec))
@@ -334,6 +335,21 @@ def stubby_shafts(spec: Spec) -> list[tuple[Loc, str]]:
                 )
             )
     return out
+
+
+def propeller_harmonic_orders(spec: Spec) -> list[tuple[Loc, str]]:
+    """A blade-rate harmonic whose order is not a multiple of the blade number: a propeller of Z equal
+    blades in a wake excites the blade orders kZ only (an order given per prime-mover turn, or a typo)."""
+    z = spec.propeller.blades
+    return [
+        (
+            ("propeller", "harmonics", i, "order"),
+            f"order {h.order:g} is not a multiple of the {z} blades: a propeller's torque fluctuation has "
+            f"the blade orders {z}, {2 * z}, ... per propeller revolution",
+        )
+        for i, h in enumerate(spec.propeller.harmonics)
+        if abs(h.order / z - round(h.order / z)) > 1e-9
+    ]
 
 
 def unused_joint_data(spec: Spec) -> list[tuple[Loc, str]]:

@@ -174,6 +174,18 @@ class BladeRoot(StrictModel):
         return self
 
 
+class PropellerHarmonic(StrictModel):
+    """One order of the propeller's blade-rate torque excitation (the wake-field torque fluctuation)."""
+
+    order: Number = Field(gt=0, le=60, description="order per propeller revolution (blade orders Z, 2Z, ...)")
+    amplitude: Torque = Field(
+        ge=0,
+        description="torque amplitude at the propeller's MCR speed [N*m]; at speed n it is scaled by "
+        "(n/n_MCR)^2 like the hydrodynamic torque",
+    )
+    phase: Angle = Field(default=0.0, description="phase angle against propeller angle 0 [deg]")
+
+
 class PropellerFitting(StrictModel):
     """How the propeller is fitted to its shaft, for the fitting requirement of UR I3 Rev.2 306."""
 
@@ -236,6 +248,10 @@ class Propeller(StrictModel):
     blade_root: BladeRoot | None = Field(default=None, description="root section, for the blade failure load")
     fitting: PropellerFitting | None = Field(
         default=None, description="how the propeller is fitted to its shaft (fitting requirement)"
+    )
+    harmonics: list[PropellerHarmonic] = Field(
+        default_factory=list,
+        description="blade-rate torque excitation (the propeller maker's or the wake-field estimate)",
     )
 
     @model_validator(mode="after")

@@ -807,10 +807,15 @@ def m68_checks(
         sigma_b = m68r.sigma_b_for_tau(part.uts, part.section, material, m68)
         r = m68r.check_tv_continuous(w["tau"], w["lambda"], sigma_b, ck, part.d, m68)
         notes = [ck_note] if ck_note else []
-        notes.append(
-            "tau_v holds the Cardan-joint and prime-mover orders only (the model has no propeller "
-            "blade-rate excitation): a failure is conclusive, a pass does not settle UR M68"
-        )
+        if line.propeller.harmonics:
+            orders = ", ".join(f"{o:g}" for o, _a, _p in line.propeller.harmonics)
+            notes.append(f"tau_v includes the propeller's blade-rate excitation (orders {orders})")
+        else:
+            notes.append(
+                "tau_v holds the Cardan-joint and prime-mover orders only (no propeller blade-rate "
+                "excitation is given, propeller.harmonics): a failure is conclusive, a pass does not "
+                "settle UR M68"
+            )
         if outside:
             notes.append(
                 "speeds above 1.05 x MCR are outside UR M68 and not checked: "

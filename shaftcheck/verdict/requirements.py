@@ -13,7 +13,8 @@ of that kind in the line (one row for the line or the propeller), and each row o
 * ``not checked``: in scope and applicable, but not evaluated, with the reason: the spec fields it
   needs that are missing (by field path, ``line[3] (elastic coupling).coupling.T_KV``), shaftcheck
   does not evaluate it yet (``Requirement.not_evaluated``), a check that passed but cannot settle it
-  (``Requirement.inconclusive_pass``: UR M68 without the propeller's blade-rate excitation) or a check
+  (``Requirement.inconclusive_pass``: UR M68 without the propeller's blade-rate excitation, until
+  ``Requirement.settled_by`` inputs are given) or a check
   that could not be evaluated (the notice's message);
 * ``outside scope``: answered elsewhere, either by its nature (``Requirement.outside_tool``: blade
   strength is the propeller maker's) or because the spec's ``scope.elsewhere`` declares it, with who
@@ -205,7 +206,8 @@ def _assess_one(
                     f"declared answered elsewhere (by {declared.by}), but the check made here fails"
                 )
             return row
-        if req.inconclusive_pass is None:
+        settled = bool(req.settled_by) and all(_resolve(spec, element, p) for p in req.settled_by)
+        if req.inconclusive_pass is None or settled:
             row["status"] = PASS
             return row
         if declared is None:
