@@ -35,6 +35,10 @@
 #   * Propeller fitting: keyless on the taper, push-up chosen for a friction torque of 110 kN*m at 0 deg C
 #     with the rule's steel-bronze friction coefficient 0.13 (UR I3 Rev.2 306): 2.5 x the ~44 kN*m peak ice
 #     torque of the propeller shaft that the full scan gives, against the 2.0 x Q_peak the rule asks.
+#   * Connections: the coupling hub is shrunk on the motor shaft, slip torque 100 kN*m at 0 deg C (2.2 x
+#     the ~46 kN*m peak there); the propeller shaft's flange to UJ2 has 8 fitted bolts M24, 8.8, on a
+#     230 mm pitch circle: shear yield 0.577 * 640 MPa * 452 mm^2 = 167 kN per bolt, 8 * 167 kN * 0.115 m
+#     = 153 kN*m; flange 32 mm thick with a 13 mm fillet (0.21 d and 0.087 d of the 150 mm shaft).
 #   * Tilt of the driven shaft at the second joint: J_beta = 1100 kg*m^2 (propeller 300 kg at 1.75 m, shaft,
 #     flange and the resiliently mounted bearing housing), k_beta = 2.8 MN*m/rad so that the tilt mode sits
 #     at sqrt(k_beta/J_beta)/(2 pi) = 8.0 Hz, below the lowest excitation in the range (joint order 2 at
@@ -148,6 +152,18 @@ line:                                    # from the motor (on deck) to the prope
       ck: 0.55                           # UR M68 C_K for a propeller shaft (KR 5-4 Table 5.4.1)
       damping: {dynamic_magnifier: 60}
   - inertia: {name: propeller, J: 15 kg*m^2}
+
+connections:                             # limit torques: the header's arithmetic
+  - name: coupling hub shrink fit
+    at: motor shaft
+    kind: shrink_fit
+    capacity: 100 kN*m
+  - name: propeller shaft bolted flange
+    at: propeller shaft
+    kind: fitted_bolts
+    capacity: 153 kN*m
+    flange_thickness: 32 mm
+    fillet_radius: 13 mm
 
 operation:
   speed_min: 300 rpm

@@ -541,14 +541,24 @@ requirements:
     not_evaluated: >-
       needs the bearing arrangement and the maker's bearing ratings, which the input format does not
       hold yet; submit the bearing calculation separately (declare it under scope)
-  - id: couplings-connections
-    title: "Shaft connections and flanges: safety factors 1.3 (yield) and 1.5 (fatigue) under the ice torques"
+  - id: connections-yield
+    title: "Shaft connections and flanges: 1.3 Q_peak within the limit torque (safety factor 1.3 against yielding)"
+    clause: "KR Ch 1 606.4"
+    status: VERIFIED
+    applies_to: connection
+    checks: [connection-torque]
+    inputs: [capacity]
+    note: >-
+      The limit torque of each connection (slip, bolt or pin yield, spline contact or shear) is the
+      designer's calculation; shaftcheck compares it with 1.3 Q_peak of the spring it sits at.
+  - id: connections-fatigue
+    title: "Shaft connections and flanges: safety factor 1.5 for fatigue under the ice torque amplitudes"
     clause: "KR Ch 1 606.4"
     status: VERIFIED
     applies_to: line
     not_evaluated: >-
-      needs the connection designs (shrink fits, bolts, flanges), which the input format does not hold
-      yet; submit them separately (declare them under scope)
+      needs the connections' fatigue ratings, which the input format does not hold; submit the fatigue
+      calculation of the connections separately (declare it under scope)
   - id: propeller-fitting
     title: "Propeller fitting: friction capacity at 0 C >= 2.0 Q_peak (UR I3 Rev.2 criterion; FSICR gives none)"
     clause: "KR Ch 2 306 (UR I3 Rev.2, applied under FSICR 606.4)"

@@ -645,13 +645,23 @@ requirements:
       coefficient (propeller_fitting_friction); shaftcheck compares it with 2.0 Q_peak of the propeller
       shaft and does not check the push-up itself.
   - id: shaft-connections
-    title: "Shaft connections: shrink fits S 1.8, ream-fitted bolts 1.9, pins 1.5, splines 1.5; flange proportions"
+    title: "Shaft connections: S Q_peak within the limit torque (shrink fits 1.8, ream-fitted bolts 1.9, pins 1.5, splines 1.5)"
     clause: "KR Ch 2 306 (connections)"
     status: VERIFIED
-    applies_to: line
-    not_evaluated: >-
-      needs the connection designs, which the input format does not hold yet; submit them separately
-      (declare them under scope)
+    applies_to: connection
+    checks: [connection-torque]
+    inputs: [capacity]
+    note: >-
+      The limit torque of each connection (slip, bolt or pin yield, spline contact or shear) is the
+      designer's calculation; shaftcheck compares it with S Q_peak of the spring it sits at.
+  - id: flange-proportions
+    title: "Fitted-bolt flanges: thickness >= 0.20 d and fillet radius >= 0.08 d of the shaft"
+    clause: "KR Ch 2 306 (connections)"
+    status: VERIFIED
+    applies_to: connection
+    condition: bolted
+    checks: [flange-thickness, flange-fillet]
+    inputs: [flange_thickness, fillet_radius]
   - id: gear-ice-torque
     title: "Gears: tooth root S 1.5, pitting and scuffing 1.2 (ISO 6336 method B); wheel-shaft connection 1.8 Q_peak"
     clause: "KR Ch 2 306 (gear transmissions)"

@@ -9,7 +9,7 @@ import yaml
 # the requirement rows of examples/polar_tug.yaml that are "not checked" without a declaration
 TUG_NOT_CHECKED = (
     "bearings-blade-failure",
-    "couplings-connections",
+    "connections-fatigue",
     "coupling-fatigue-peak",
     "coupling-fatigue-vibratory",
     "coupling-fatigue-range",

@@ -441,9 +441,16 @@ SCOPE = """scope:
   elsewhere:
 """ + "".join(
     # the main example's open requirements, and what this spec leaves out: the blade root (F_ex), the
-    # propeller fitting and the joint's ratings
+    # propeller fitting, the connections and the joint's ratings
     f"    - {{requirement: {r}, by: the test suite}}\n"
-    for r in (*TUG_NOT_CHECKED, "shaft-blade-failure", "propeller-fitting", "cardan-peak", "cardan-rated")
+    for r in (
+        *TUG_NOT_CHECKED,
+        "shaft-blade-failure",
+        "propeller-fitting",
+        "connections-yield",
+        "cardan-peak",
+        "cardan-rated",
+    )
 )
 CLI_SPEC = (
     edit(

@@ -287,6 +287,7 @@ def test_every_shipped_requirement_is_well_formed() -> None:
         "fsicr-yield", "fsicr-fatigue", "fex-bending", "coupling-peak", "coupling-fatigue-T_Kmax1",
         "coupling-fatigue-T_KV", "coupling-fatigue-delta_T_Kmax", "clutch-static-friction", "ur-i3-torsion",
         "ur-i3-torsion-notched", "m68-tau-c", "cardan-peak", "cardan-rated", "propeller-fitting",
+        "connection-torque", "flange-thickness", "flange-fillet",
     }  # fmt: skip
     models = {
         "shaft": schema.ShaftElement,
@@ -295,6 +296,7 @@ def test_every_shipped_requirement_is_well_formed() -> None:
         "gear": schema.GearElement,
         "cardan": schema.CardanElement,
         "propeller": schema.Propeller,
+        "connection": schema.Connection,
     }
     for rules in ("fsicr-2017", "iacs-ur-i3-rev2"):
         ids = requirement_ids(rules)

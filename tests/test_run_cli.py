@@ -94,7 +94,7 @@ def test_compliant_run_exit_0_files_and_schema(compliant):
     assert r.exit_code == 0, r.output
     summary = json.loads(r.stdout)
     assert summary["ok"] is True and summary["verdict"] == "compliant" and summary["exit_code"] == 0
-    assert summary["input_sha256"] and len(summary["checks"]) == 14
+    assert summary["input_sha256"] and len(summary["checks"]) == 16
     assert summary["not_checked"] == [] and summary["requirements"]["outside scope"] == 9
     doc = json.loads((out / "results.json").read_text(encoding="utf-8"))
     jsonschema.Draft202012Validator(SCHEMA).validate(doc)
@@ -111,11 +111,11 @@ def test_compliant_run_exit_0_files_and_schema(compliant):
     # default cache under --out
     assert (out / ".cache").is_dir()
     root = ET.parse(out / "junit.xml").getroot()
-    # 14 checks, and the requirement rows no check answers: 9 declared outside the scope, blade strength
+    # 16 checks, and the requirement rows no check answers: 9 declared outside the scope, blade strength
     # outside by its nature (10 outside scope) and the clutch and gear rows not applicable
     rows = [r for r in doc["requirements"] if r["status"] not in ("pass", "fail")]
     assert {r["status"] for r in rows} == {"outside scope", "not applicable"}
-    assert root.get("tests") == str(14 + len(rows)) and root.get("failures") == "0"
+    assert root.get("tests") == str(16 + len(rows)) and root.get("failures") == "0"
     assert root.get("errors") == "0" and root.get("skipped") == str(len(rows))
     names = {(c.get("classname"), c.get("name")) for c in root.iter("testcase")}
     assert ("propeller shaft", "shaft shear stress for Q_peak (yield)") in names
@@ -131,7 +131,7 @@ def test_incomplete_run_exit_4_names_what_is_not_checked(tmp_path):
     assert r.exit_code == 4, r.output
     text = " ".join(r.stdout.split())
     assert (
-        "INCOMPLETE (exit 4): incomplete: all 14 check(s) made pass, but 8 applicable requirement(s)" in text
+        "INCOMPLETE (exit 4): incomplete: all 16 check(s) made pass, but 8 applicable requirement(s)" in text
     )
     assert "requirements not checked (the verdict is incomplete)" in r.stdout
     assert "coupling-fatigue-vibratory" in r.stdout and "missing input" in r.stdout

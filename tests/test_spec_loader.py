@@ -699,3 +699,24 @@ def test_shaft_shorter_than_its_diameter_is_a_warning_at_its_diameter() -> None:
     (w,) = [i for i in issues if "exceeds its length" in i.message]
     assert (w.path, w.line, w.severity) == ("line.4.shaft.d", 35, "warning")
     assert "diameter 150 mm exceeds its length 100 mm" in w.message
+
+
+def test_a_connection_sits_at_a_spring_and_has_a_name_of_its_own() -> None:
+    flange = "{name: flange, at: propeller shaft, kind: fitted_bolts, capacity: 150 kN*m}"
+    good = BASE + f"connections:\n  - {flange}\n"
+    spec, issues = validate_text(good, "vessel.yaml")
+    assert spec is not None and spec.connections[0].capacity == 150e3, issues
+    n = len(BASE.splitlines())
+    bad = BASE + (
+        "connections:\n"
+        "  - {name: motor, at: propeller shaft, kind: pins, capacity: 1 kN*m}\n"
+        "  - {name: c2, at: propeller, kind: splines, capacity: 1 kN*m}\n"
+        "  - {name: c3, at: propeller shaft, kind: pins, capacity: 1 kN*m, fillet_radius: 5 mm}\n"
+    )
+    errors = errors_of(bad)
+    got = [(e.path, e.line) for e in errors]
+    assert ("connections.2.fillet_radius", n + 4) in got, got
+    fixed = bad.replace(", fillet_radius: 5 mm", "")
+    errors = errors_of(fixed)
+    assert [(e.path, e.line) for e in errors] == [("connections.0.name", n + 2), ("connections.1.at", n + 3)]
+    assert "already used" in errors[0].message and "not a shaft, coupling or clutch" in errors[1].message

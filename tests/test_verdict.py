@@ -164,6 +164,8 @@ def test_tug_checks_against_hand_computation(tug):
         "propeller/propeller-fitting",
         "UJ1/cardan-rated",
         "UJ2/cardan-rated",
+        "coupling hub shrink fit/connection-torque",
+        "propeller shaft bolted flange/connection-torque",
     }
     # FSICR 2017 606.4 (our reading, docs/rules.md decision 9): tau = 16 Q / (pi d^3) against
     # sigma_y/sqrt(3)/1.3; propeller shaft d = 150 mm, yield 650 MPa, Q_peak = 42 kN*m:
@@ -387,7 +389,7 @@ def test_failed_grid_point_is_analysis_failed(tug):
     assert ev.verdict["status"] == "analysis failed" and ev.exit_code == 3
     assert ev.verdict["analysis_failures"] == 1
     assert any(n["kind"] == "analysis" and n["severity"] == "error" for n in ev.verdict["notices"])
-    assert len(ev.checks) == 14  # still evaluated over the points that ran
+    assert len(ev.checks) == 16  # still evaluated over the points that ran
 
 
 def test_nothing_checkable_is_not_compliant():
@@ -397,6 +399,7 @@ def test_nothing_checkable_is_not_compliant():
         for key in ("material", "T_KN", "T_Kmax", "T_rated", "T_peak", "ck"):
             el.pop(key, None)
     d["propeller"].pop("fitting")
+    d.pop("connections")
     spec, line, plan = model_of(d)
     ev = evaluate(spec, line, plan, synthetic_scan(plan, line, TUG_PEAKS))
     assert ev.checks == [] and ev.verdict["status"] == "not compliant" and ev.exit_code == 1
@@ -590,7 +593,7 @@ def test_every_requirement_of_the_tug_has_one_status_and_the_reasons_name_the_in
     # the verdict follows: incomplete, exit 4, with the counts
     assert ev.verdict["status"] == "incomplete" and ev.exit_code == 4
     assert ev.verdict["requirements"] == {
-        "pass": 13,
+        "pass": 15,
         "fail": 0,
         "not applicable": 2,
         "not checked": 8,
@@ -721,3 +724,57 @@ def test_propeller_fitting_and_cardan_rated_torque_against_hand_values(tug):
     spec3, line3, plan3 = model_of(d)
     ev3 = evaluate(spec3, line3, plan3, synthetic_scan(plan3, line3, TUG_PEAKS))
     assert rows_by_id(ev3)["propeller-fitting/propeller"]["status"] == "fail" and ev3.exit_code == 1
+
+
+def test_connections_against_their_limit_torques_by_hand():
+    # FSICR 2017 606.4 on the main example's declared connections: 1.3 Q_peak of the spring each sits at
+    # (motor shaft 30, propeller shaft 42 kN*m) against 100 and 153 kN*m
+    spec, line, plan = model_of(example("polar_tug.yaml"))
+    ev = evaluate(spec, line, plan, synthetic_scan(plan, line, TUG_PEAKS))
+    c = by_id(ev)
+    hub = c["coupling hub shrink fit/connection-torque"]
+    flange = c["propeller shaft bolted flange/connection-torque"]
+    assert (hub["demand"], hub["capacity"]) == (pytest.approx(1.3 * 30e3), 100e3)
+    assert (flange["demand"], flange["capacity"]) == (pytest.approx(1.3 * 42e3), 153e3)
+    assert hub["clause"].startswith("KR Ch 1 606.4") and hub["component_kind"] == "connection"
+    rows = rows_by_id(ev)
+    assert rows["connections-yield/coupling hub shrink fit"]["status"] == "pass"
+    assert rows["connections-fatigue"]["status"] == "not checked"
+    # UR I3 Rev.2 306 on the ducted PC5 line with a fitted-bolt flange on its propeller shaft: S = 1.9 on
+    # Q_peak 1.5 MN*m = 2.85 MN*m against 3.0; flange 0.20 d = 96 mm and 0.08 d = 38.4 mm of the 480 mm
+    # shaft against 100 mm (pass) and 30 mm (fails)
+    d = example("pc5_ducted.yaml")
+    d["connections"] = [
+        {
+            "name": "tail flange",
+            "at": "propeller shaft",
+            "kind": "fitted_bolts",
+            "capacity": "3.0 MN*m",
+            "flange_thickness": "100 mm",
+            "fillet_radius": "30 mm",
+        },
+        {"name": "muff", "at": "intermediate shaft", "kind": "shrink_fit", "capacity": "2.0 MN*m"},
+    ]
+    peaks = {"motor shaft": 1.2e6, "thrust shaft": 1.3e6, "intermediate shaft": 1.4e6}
+    peaks["propeller shaft"] = 1.5e6
+    analysis = {**SMALL_ANALYSIS, "speeds": {"from": "120 rpm", "to": "150 rpm", "step": "30 rpm"}}
+    analysis["inclinations"] = None
+    spec, line, plan = model_of(d, analysis)
+    ev = evaluate(spec, line, plan, synthetic_scan(plan, line, peaks))
+    c = by_id(ev)
+    tf = c["tail flange/connection-torque"]
+    assert tf["demand"] == pytest.approx(1.9 * 1.5e6) and tf["capacity"] == 3.0e6 and tf["passed"]
+    # shrink fit S = 1.8: 1.8 * 1.4 = 2.52 MN*m > 2.0 MN*m: fails
+    assert c["muff/connection-torque"]["demand"] == pytest.approx(1.8 * 1.4e6)
+    assert not c["muff/connection-torque"]["passed"]
+    th, fi = c["tail flange/flange-thickness"], c["tail flange/flange-fillet"]
+    assert (th["demand"], th["capacity"], th["passed"]) == (pytest.approx(0.096), 0.1, True)
+    assert (fi["demand"], fi["capacity"], fi["passed"]) == (pytest.approx(0.0384), 0.03, False)
+    rows = rows_by_id(ev)
+    assert rows["flange-proportions/tail flange"]["status"] == "fail"
+    assert rows["flange-proportions/muff"]["status"] == "not applicable"
+    assert ev.verdict["status"] == "not compliant"
+    # no connection declared: the requirement is not checked, and says what to give
+    spec, line, plan = model_of(example("pc5_ducted.yaml"), analysis)
+    row = rows_by_id(evaluate(spec, line, plan, synthetic_scan(plan, line, peaks)))["shaft-connections"]
+    assert row["status"] == "not checked" and row["missing"] == ["connections"]

@@ -1373,6 +1373,14 @@ class DossierBuilder:
                     rows.append([key, f"{knm(det[key])} kN·m"])
             if det.get("Q_steady_max") is not None:
                 rows.append(["largest steady torque", f"{knm(det['Q_steady_max'])} kN·m (before the ice)"])
+            if c.get("component_kind") == "connection" and det.get("capacity") is not None:
+                rows.append(
+                    [
+                        "connection",
+                        f"{str(det.get('kind', '')).replace('_', ' ')} at {det.get('spring', '')}; limit "
+                        f"torque {knm(det['capacity'])} kN·m (connections[].capacity)",
+                    ]
+                )
             if det.get("friction_torque") is not None:
                 rows.append(
                     [

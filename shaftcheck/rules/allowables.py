@@ -536,6 +536,105 @@ def check_propeller_fitting(
     )
 
 
+CONNECTION_TABLE_KEY = {
+    "shrink_fit": "shrink_fit",
+    "fitted_bolts": "ream_fitted_bolts",
+    "pins": "pins_yield",
+    "splines": "splines",
+}
+
+
+def check_connection_ur_i3(
+    q_peak: float, kind: str, capacity: float, rules: RuleSet | str | None = None
+) -> CheckResult:
+    """Shaft connection: S Q_peak <= the torque at the connection's limit [N*m], S = 1.8 (shrink fit),
+    1.9 (ream-fitted bolts), 1.5 (pins against yield; splines against contact and shear).
+
+    Parameters
+    ----------
+    q_peak : float
+        Peak ice torque of the spring the connection sits at [N*m].
+    kind : str
+        ``shrink_fit``, ``fitted_bolts``, ``pins`` or ``splines``.
+    capacity : float
+        The torque at the connection's limit [N*m] (slip, bolt or pin yield, spline contact/shear).
+
+    References
+    ----------
+    UR I3 Rev.2, KR Ch 2 306 (connections).
+    """
+    rs = _rules(rules, UR_I3)
+    if kind not in CONNECTION_TABLE_KEY:
+        raise RulesError(f"connection kind must be one of {', '.join(CONNECTION_TABLE_KEY)}, got {kind!r}")
+    rv = rs.value("connection_safety", connection=CONNECTION_TABLE_KEY[kind])
+    s = float(rv)
+    return make_check(
+        f"{kind.replace('_', ' ')} limit torque",
+        s * abs(q_peak),
+        _positive("connection limit torque", capacity, "N*m"),
+        "N*m",
+        f"{s:g}*Q_peak <= limit torque of the {kind.replace('_', ' ')}",
+        rv.clause,
+        rs.name,
+        rv.status,
+    )
+
+
+def check_connection_fsicr(q_peak: float, capacity: float, rules: RuleSet | str | None = None) -> CheckResult:
+    """Shaft connection under FSICR 2017: 1.3 Q_peak <= the torque at the connection's limit [N*m] (the
+    606.4 safety factor against yielding for shafting components, applied to the limit torque).
+
+    References
+    ----------
+    FSICR 2017, KR Ch 1 606.4.
+    """
+    rs = _rules(rules, FSICR)
+    rv = rs.value("shaft_yield_safety")
+    s = float(rv)
+    return make_check(
+        "connection limit torque",
+        s * abs(q_peak),
+        _positive("connection limit torque", capacity, "N*m"),
+        "N*m",
+        f"{s:g}*Q_peak <= limit torque of the connection",
+        rv.clause,
+        rs.name,
+        rv.status,
+    )
+
+
+def check_flange_proportions_ur_i3(
+    shaft_d: float, thickness: float, fillet_radius: float, rules: RuleSet | str | None = None
+) -> tuple[CheckResult, CheckResult]:
+    """Fitted-bolt flange: thickness >= 0.20 d and fillet radius >= 0.08 d of the shaft [m].
+
+    References
+    ----------
+    UR I3 Rev.2, KR Ch 2 306 (connections).
+    """
+    rs = _rules(rules, UR_I3)
+    d = _positive("shaft diameter", shaft_d, "m")
+    out = []
+    sizes = (("thickness", thickness, "thickness"), ("fillet_radius", fillet_radius, "fillet"))
+    for key, value, label in sizes:
+        rv = rs.value("flange_proportions", dimension=key)
+        f = float(rv)
+        # the requirement is a minimum: demand = the required size, capacity = the size given
+        out.append(
+            make_check(
+                f"flange {label} (minimum {f:g} d)",
+                f * d,
+                _positive(f"flange {label}", value, "m"),
+                "m",
+                f"flange {label} >= {f:g}*d",
+                rv.clause,
+                rs.name,
+                rv.status,
+            )
+        )
+    return out[0], out[1]
+
+
 # --------------------------------------------------------------------------------------------------
 # FSICR 2017 safety factors applied to a shaft section (our reading)
 

@@ -858,6 +858,37 @@ class Analysis(StrictModel):
         return v
 
 
+class Connection(StrictModel):
+    """A shaft connection (shrink fit, fitted-bolt flange, pins, splines) and the torque at its limit."""
+
+    name: str = Field(min_length=1, max_length=120, description="unique name (not a line element's)")
+    at: str = Field(
+        min_length=1, description="the line spring (shaft, coupling, clutch) whose torque it carries"
+    )
+    kind: Literal["shrink_fit", "fitted_bolts", "pins", "splines"] = Field(description="kind of connection")
+    capacity: Torque = Field(
+        gt=0,
+        description="the torque at the connection's limit [N*m]: slip of a shrink fit (at 0 deg C), yield "
+        "of the fitted bolts or pins, the contact or shear limit of splines (the designer's calculation)",
+    )
+    flange_thickness: Length | None = Field(
+        default=None, gt=0, description="fitted-bolt flange: thickness [m]"
+    )
+    fillet_radius: Length | None = Field(
+        default=None, gt=0, description="fitted-bolt flange: fillet radius [m]"
+    )
+
+    @model_validator(mode="after")
+    def _flange_data_for_flanges(self) -> Connection:
+        problems: list[tuple[Loc, str]] = [
+            ((key,), f"{key} is for a fitted-bolt flange (kind: fitted_bolts), not a {self.kind}")
+            for key in ("flange_thickness", "fillet_radius")
+            if getattr(self, key) is not None and self.kind != "fitted_bolts"
+        ]
+        _raise_if(problems)
+        return self
+
+
 class ScopeExclusion(StrictModel):
     """A requirement that this submission does not cover: it is answered elsewhere, by someone named."""
 
@@ -893,6 +924,9 @@ class Spec(StrictModel):
     damping: DampingSpec = Field(default_factory=DampingSpec, description="global damping")
     operation: Operation = Field(description="operating speed range")
     analysis: Analysis = Field(default_factory=Analysis, description="analysis settings")
+    connections: list[Connection] = Field(
+        default_factory=list, description="shaft connections with the torque at their limit"
+    )
     scope: Scope = Field(default_factory=Scope, description="what this submission covers")
 
     model_config = ConfigDict(
@@ -930,9 +964,35 @@ class Spec(StrictModel):
         problems += self._topology_problems()
         problems += self._inclination_problems()
         problems += self._speed_problems()
+        problems += self._connection_problems()
         problems += self._scope_problems()
         _raise_if(problems)
         return self
+
+    def _connection_problems(self) -> list[tuple[Loc, str]]:
+        """Every connection sits at a spring of the line and has a name of its own."""
+        springs = [item.element.name for item in self.line if item.kind in SPRING_KINDS]  # type: ignore[attr-defined]
+        taken = {item.element.name for item in self.line}  # type: ignore[attr-defined]
+        problems: list[tuple[Loc, str]] = []
+        for i, c in enumerate(self.connections):
+            if c.at not in springs:
+                problems.append(
+                    (
+                        ("connections", i, "at"),
+                        f"{c.at!r} is not a shaft, coupling or clutch of the line (springs: "
+                        + ", ".join(repr(n) for n in springs)
+                        + ")",
+                    )
+                )
+            if c.name in taken:
+                problems.append(
+                    (
+                        ("connections", i, "name"),
+                        f"name {c.name!r} is already used by a line element or connection",
+                    )
+                )
+            taken.add(c.name)
+        return problems
 
     def _scope_problems(self) -> list[tuple[Loc, str]]:
         """Every requirement named under scope.elsewhere exists in the rule sets the verdict uses, once,
@@ -943,6 +1003,7 @@ class Spec(StrictModel):
 
         known = requirement_ids(self.vessel.rules)
         names = [item.element.name for item in self.line]  # type: ignore[attr-defined]
+        names += [c.name for c in self.connections]
         problems: list[tuple[Loc, str]] = []
         declared: dict[str, list[tuple[int, list[str] | None]]] = {}
         for i, ex in enumerate(self.scope.elsewhere):
@@ -961,7 +1022,7 @@ class Spec(StrictModel):
                     problems.append(
                         (
                             ("scope", "elsewhere", i, "components", j),
-                            f"{c!r} is not the name of a line element (elements: "
+                            f"{c!r} is not the name of a line element or connection (names: "
                             + ", ".join(repr(n) for n in names)
                             + ")",
                         )

@@ -763,6 +763,7 @@ def evaluate(
     checks += m68_checks(line, scan, m68, notices)
     checks += blade_failure_checks(spec, line, rules, ur_i3, notices)
     checks += propeller_fitting_checks(spec, line, peaks, ur_i3, baltic_note)
+    checks += connection_checks(spec, line, peaks, rules, ur_i3, notices)
     checks += cardan_rated_checks(line, scan)
     return finish()
 
@@ -927,6 +928,51 @@ def propeller_fitting_checks(
     details = {"Q_peak": q, "spring": line.springs[i].name, "friction_torque": fit.friction_torque}
     node = spec.propeller.node
     return [check_record(r, "propeller-fitting", node, "propeller", worst, True, details, note)]
+
+
+def connection_checks(
+    spec: Spec,
+    line: ShaftLine,
+    peaks: dict[int, tuple[float, dict[str, Any]] | None],
+    rules: RuleSet,
+    ur_i3: RuleSet,
+    notices: list[dict[str, Any]],
+) -> list[dict[str, Any]]:
+    """Every declared shaft connection: S Q_peak of the spring it sits at against its limit torque (UR I3
+    Rev.2 306 factors by kind, or FSICR 2017 606.4's 1.3), and under UR I3 a fitted-bolt flange's
+    thickness and fillet against 0.20 d and 0.08 d of its shaft."""
+    out: list[dict[str, Any]] = []
+    for c in spec.connections:
+        idx = [i for i, s in enumerate(line.springs) if c.at in (s.name, *(p.name for p in s.parts or ()))]
+        if not idx or peaks.get(idx[0]) is None:
+            continue
+        q, worst = peaks[idx[0]]  # type: ignore[misc]
+        try:
+            if rules.name == UR_I3:
+                r = al.check_connection_ur_i3(q, c.kind, c.capacity, ur_i3)
+            else:
+                r = al.check_connection_fsicr(q, c.capacity, rules)
+        except RulesError as exc:
+            notices.append(
+                notice("not evaluated", "error", f"connection {c.name!r}: {exc}", component=c.name)
+            )
+            continue
+        details = {"Q_peak": q, "spring": c.at, "kind": c.kind, "capacity": c.capacity}
+        out.append(check_record(r, "connection-torque", c.name, "connection", worst, True, details))
+        shaft = next((it.shaft for it in spec.line if it.shaft is not None and it.shaft.name == c.at), None)
+        if (
+            rules.name == UR_I3
+            and c.kind == "fitted_bolts"
+            and c.flange_thickness is not None
+            and c.fillet_radius is not None
+            and shaft is not None
+            and shaft.d is not None
+        ):
+            th, fi = al.check_flange_proportions_ur_i3(shaft.d, c.flange_thickness, c.fillet_radius, ur_i3)
+            extra = {"shaft_d": shaft.d, "spring": c.at}
+            out.append(check_record(th, "flange-thickness", c.name, "connection", None, True, extra))
+            out.append(check_record(fi, "flange-fillet", c.name, "connection", None, True, extra))
+    return out
 
 
 def cardan_rated_check(q_steady: float, t_rated: float) -> CheckResult:

@@ -80,6 +80,8 @@ def _components(spec: Spec, kind: str) -> list[tuple[int | None, str | None, Any
         return [(None, None, spec)]
     if kind == "propeller":
         return [(None, spec.propeller.node, spec.propeller)]
+    if kind == "connection":
+        return [(i, c.name, c) for i, c in enumerate(spec.connections)]
     return [
         (i, item.element.name, item.element)  # type: ignore[attr-defined]
         for i, item in enumerate(spec.line)
@@ -87,10 +89,13 @@ def _components(spec: Spec, kind: str) -> list[tuple[int | None, str | None, Any
     ]
 
 
-def element_path(spec: Spec, index: int | None, name: str | None, path: str) -> str:
-    """A reader's field path: ``line[3] (elastic coupling).coupling.T_KV``, ``propeller.blade_root``."""
+def element_path(spec: Spec, index: int | None, name: str | None, path: str, kind: str = "") -> str:
+    """A reader's field path: ``line[3] (elastic coupling).coupling.T_KV``, ``propeller.blade_root``,
+    ``connections[0] (flange).flange_thickness``."""
     if path.split(".")[0] in SPEC_SECTIONS or index is None:
         return path
+    if kind == "connection":
+        return f"connections[{index}] ({name}).{path}"
     return f"line[{index}] ({name}).{spec.line[index].kind}.{path}"
 
 
@@ -162,6 +167,22 @@ def assess(
         found = _components(spec, req.applies_to)
         if req.sections is not None:
             found = [c for c in found if getattr(c[2], "section", None) in req.sections]
+        if not found and req.applies_to == "connection":
+            # connections exist in every line; none declared means none was given, not none exists
+            row = _row(req, None, req.applies_to, None)
+            declared = _declared(spec, req, None)
+            if declared is not None:
+                row["status"] = OUTSIDE_SCOPE
+                row["reason"] = "declared in the spec's scope as answered elsewhere"
+                row["answered_by"], row["reference"] = declared.by, declared.reference
+            else:
+                row["missing"] = ["connections"]
+                row["reason"] = (
+                    "missing input: connections (declare each shaft connection with its limit torque, or "
+                    f"declare {req.id} answered elsewhere under scope)"
+                )
+            rows.append(row)
+            continue
         if not found:
             row = _row(req, None, req.applies_to, None)
             row["status"] = NOT_APPLICABLE
@@ -224,6 +245,10 @@ def _assess_one(
         row["status"] = NOT_APPLICABLE
         row["reason"] = "flange-mounted propeller: its bolts are a shaft connection, not a friction fitting"
         return row
+    if req.condition == "bolted" and getattr(element, "kind", None) != "fitted_bolts":
+        row["status"] = NOT_APPLICABLE
+        row["reason"] = f"a {str(getattr(element, 'kind', '')).replace('_', ' ')} has no bolted flange"
+        return row
     if req.condition == "notched" and not float(getattr(element, "alpha_t", 1.0)) > 1.0:
         row["status"] = NOT_APPLICABLE
         row["reason"] = (
@@ -235,7 +260,11 @@ def _assess_one(
     if req.not_evaluated is not None:
         row["reason"] = f"not evaluated by shaftcheck: {req.not_evaluated}"
         return row
-    missing = [element_path(spec, index, name, p) for p in req.inputs if _resolve(spec, element, p) is None]
+    missing = [
+        element_path(spec, index, name, p, req.applies_to)
+        for p in req.inputs
+        if _resolve(spec, element, p) is None
+    ]
     if missing:
         row["missing"] = missing
         row["reason"] = "missing input: " + ", ".join(missing)
