@@ -46,6 +46,8 @@ def main() -> None:
     t0 = time.perf_counter()
     res = run_scan(line, plan, executor=args.executor, workers=args.workers)
     wall = time.perf_counter() - t0
+    # phase-steps of the ice runs plus, per unit, the steps of the steady state it starts from (shared by
+    # the cases of a speed and inclination, so counted once per case: a few per cent of the total)
     steps = float(res.steps.sum())
     print_facts()
     print(

@@ -211,3 +211,25 @@ def test_design_inclinations_equal_the_same_inclination_listed(examples):
     assert plan_d.speeds == plan_l.speeds and plan_d.betas == plan_l.betas
     a, b = run_scan(line_d, plan_d, executor="serial"), run_scan(line_l, plan_l, executor="serial")
     _same(a, b)
+
+
+def test_a_unit_reads_the_same_alone_as_in_its_group(small):
+    """The cases of one speed and inclination share a steady state; a unit computed alone (as after a
+    cache miss of that unit only) must give every field, statistics included, as in the group."""
+    from dataclasses import fields
+
+    from shaftcheck.pipeline import scan_inputs
+    from shaftcheck.scan.unit import run_units_group
+
+    _, line, plan = small
+    inputs = scan_inputs(line, plan)
+    group = [(0, 0, 0), (1, 0, 0)]
+    together = run_units_group(
+        inputs.system, inputs.coord_ratios, plan, group, [inputs.ice[(c, b)] for c, _, b in group]
+    )
+    alone = run_units_group(inputs.system, inputs.coord_ratios, plan, group[1:], [inputs.ice[(1, 0)]])
+    for f in fields(alone[0]):
+        if f.name == "seconds":
+            continue
+        a, b = getattr(together[1], f.name), getattr(alone[0], f.name)
+        assert np.array_equal(np.asarray(a), np.asarray(b)), f.name

@@ -226,9 +226,11 @@ def run_units_group(
         except AnalysisError as exc:
             out.append(_failed(c, s, b, exc, time.perf_counter() - t1 + t_steady / len(group)))
             continue
-        steady_steps = steady.steps if k == 0 else 0
-        total_steps = int(batch.steps.sum()) + steady_steps
-        newton = float(batch.newton_iterations.sum() + (steady.newton_iterations if k == 0 else 0))
+        # every unit counts the steady state it starts from, whichever units share it: a unit's numbers,
+        # statistics included, must not depend on the group it was computed in (a unit recomputed alone
+        # after a cache miss reads the same as in the full scan)
+        total_steps = int(batch.steps.sum()) + steady.steps
+        newton = float(batch.newton_iterations.sum() + steady.newton_iterations)
         src = np.asarray(classes.source)
         shift = np.asarray(classes.shift)
         rb_phase = np.mod(steady.snap_phase[src] + shift, 2 * math.pi)
