@@ -174,3 +174,16 @@ def test_speed_option_sets_propeller_damping(tmp_path):
     wn = math.sqrt(10e6 * 1500 / (1000 * 500))
     assert z[2] == pytest.approx(cp * 1000 / (500 * 1500) / (2 * wn), rel=1e-4)
     assert z[1] == pytest.approx(z[2] / 2, rel=1e-2)
+
+
+def test_a_large_inclination_on_the_command_line_warns_as_in_the_spec():
+    # the spec warns above 15 deg (docs/input.md, Warnings); so do --beta of modes and simulate, on stderr,
+    # leaving --json's stdout machine-readable
+    from shaftcheck.resources import examples_dir
+
+    path = str(examples_dir() / "polar_tug.yaml")
+    r = run(path, "--beta", "30", "--json")
+    assert r.exit_code == 0 and json.loads(r.stdout)["ok"] is True
+    assert "warning: --beta 30 deg is large for a marine Cardan shaft" in " ".join(r.stderr.split())
+    r = run(path, "--beta", "5")
+    assert r.exit_code == 0 and "is large for a marine Cardan shaft" not in r.stderr

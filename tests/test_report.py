@@ -962,3 +962,25 @@ def test_verdict_page_lists_every_requirement_and_the_scope_declaration(doc, pdf
     old = light(doc)
     del old["requirements"], old["scope"]
     assert "Requirements of the rule edition" not in render_html(old, EPOCH)
+
+
+def test_a_propeller_stall_is_a_finding_on_the_cover(doc):
+    d = light(doc)
+    notices = [n for n in d["verdict"]["notices"] if n["kind"] != "stall"]
+    stall = {
+        "kind": "stall",
+        "severity": "warning",
+        "message": "PROPELLER STALLED ...",
+        "clause": "KR Ch 1 605.6(4)",
+        "points": [
+            {"case": 2, "speed_rpm": 300.0, "beta0_deg": 5.0, "phases": 360},
+            {"case": 2, "speed_rpm": 615.0, "beta0_deg": 5.0, "phases": 120},
+        ],
+    }
+    d["verdict"]["notices"] = [*notices, stall]
+    page = _text(render_html(d, EPOCH))
+    cover = page[: page.index("Contents")] if "Contents" in page else page
+    assert "Propeller stall: 480 ice sequence(s) of case(s) 2 at 300–615 rpm" in cover
+    assert "may not be sufficiently powered for the intended service task (KR Ch 1 605.6(4))" in cover
+    d["verdict"]["notices"] = notices
+    assert "Propeller stall:" not in _text(render_html(d, EPOCH))

@@ -125,6 +125,20 @@ def option_quantity(text: str, option: str, kind: str, as_json: bool = False) ->
         fail(f"{option} {text!r}: {exc} (a number of {unit}, or one with a unit)", Exit.BAD_INPUT, as_json)
 
 
+def warn_if_large_inclination(beta_deg: float, option: str = "--beta") -> None:
+    """On stderr, the spec's warning for a joint angle above 15 deg (docs/input.md, "Warnings"), for an
+    inclination given on the command line (stdout stays machine-readable with --json)."""
+    from shaftcheck.spec.checks import BETA_WARN
+
+    if math.radians(beta_deg) > BETA_WARN:
+        console.print(
+            f"warning: {option} {beta_deg:.4g} deg is large for a marine Cardan shaft (above 15 deg): check "
+            "the maker's permissible angle at this speed",
+            markup=False,
+            highlight=False,
+        )
+
+
 def os_reason(exc: OSError) -> str:
     """An OSError in words: the system's message, and the file it names when there is one."""
     reason = exc.strerror or str(exc)

@@ -22,6 +22,7 @@ from shaftcheck.cli.common import (
     option_quantity,
     print_json,
     stdout_console,
+    warn_if_large_inclination,
 )
 from shaftcheck.errors import ShaftcheckError
 
@@ -91,6 +92,8 @@ def modes(
     fmt_campbell = _figure_format(campbell_out, as_json) if campbell_out is not None else None
     if beta is not None and not (math.isfinite(beta) and 0.0 <= beta < 45.0):
         fail(f"--beta must be in [0, 45) deg, got {beta:g}", Exit.BAD_INPUT, as_json)
+    if beta is not None:
+        warn_if_large_inclination(beta)
     if speed is not None and not (math.isfinite(speed) and speed >= 0.0):
         fail(f"--speed must be a propeller speed >= 0 rpm, got {speed:g}", Exit.BAD_INPUT, as_json)
     spec = load_spec_or_exit(file, as_json)

@@ -17,6 +17,7 @@ from shaftcheck.cli.common import (
     load_spec_or_exit,
     option_quantity,
     print_json,
+    warn_if_large_inclination,
 )
 
 
@@ -59,6 +60,7 @@ def simulate(
         problem = spec.inclination_problem(math.radians(beta)) if math.isfinite(beta) else "not finite"
         if problem:
             fail(f"--beta {beta:g}: {problem}", Exit.BAD_INPUT, as_json)
+        warn_if_large_inclination(beta)
     try:
         line = build_model(spec)
         result = simulate_point(spec, line, case, speed, phase % 360.0, beta)

@@ -444,10 +444,29 @@ class DossierBuilder:
             "quick": bool(self.verdict.get("quick") or _g(self.scan, "quick", default=False)),
             "notices": len(self.verdict.get("notices") or []),
             "not_checked": len(self.verdict.get("not_checked_ids") or []),
+            "stall": self._stall_finding(),
             "warnings": sum(
                 1 for n in self.verdict.get("notices") or [] if n.get("severity") in ("warning", "error")
             ),
         }
+
+    def _stall_finding(self) -> str | None:
+        """The propeller stall as a finding for the cover (cases, speeds, sequences, the rule's reading),
+        or None when no sequence stalled."""
+        n = next((x for x in self.verdict.get("notices") or [] if x.get("kind") == "stall"), None)
+        if n is None:
+            return None
+        points = n.get("points") or []
+        cases = sorted({int(p["case"]) for p in points})
+        speeds = sorted({float(p["speed_rpm"]) for p in points})
+        sequences = sum(int(p.get("phases", 0)) for p in points)
+        span = f"{num(speeds[0])} rpm" if len(speeds) == 1 else f"{num(speeds[0])}–{num(speeds[-1])} rpm"
+        return (
+            f"Propeller stall: {sequences} ice sequence(s) of case(s) {', '.join(map(str, cases))} at "
+            f"{span} brought the propeller to a stop. Not a strength failure: the rule reads it as a sign "
+            "that the engine may not be sufficiently powered for the intended service task "
+            f"({n.get('clause') or 'the rule'}); the checks use the largest torque of the speed drop."
+        )
 
     # ---- verdict ----------------------------------------------------------------------------------
     def verdict_section(self) -> None:

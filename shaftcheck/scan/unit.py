@@ -218,7 +218,7 @@ def run_units_group(
         return [_failed(c, s_, b_, exc, share) for c, s_, b_ in group]
     t_steady = time.perf_counter() - t0
     out = []
-    for k, ((c, _s, _b), ice) in enumerate(zip(group, ices, strict=True)):
+    for (c, _s, _b), ice in zip(group, ices, strict=True):
         t1 = time.perf_counter()
         st = settings_for(plan, c, s)
         try:
