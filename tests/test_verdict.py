@@ -778,3 +778,44 @@ def test_connections_against_their_limit_torques_by_hand():
     spec, line, plan = model_of(example("pc5_ducted.yaml"), analysis)
     row = rows_by_id(evaluate(spec, line, plan, synthetic_scan(plan, line, peaks)))["shaft-connections"]
     assert row["status"] == "not checked" and row["missing"] == ["connections"]
+
+
+def test_n_ice_takes_the_rule_factors_the_spec_gives():
+    # FSICR 2017 605.4(9): a wing (k1 = 2), azimuthing (k3 = 1.2) propeller of D = 1.2 m at h0 = 3.0 m
+    # below the LIWL, IA (H_ice = 1.5 m): f = (3.0 - 1.5)/0.6 - 1 = 1.5 -> k2 = 0.6 - 0.2*1.5 = 0.3;
+    # N_class 6e6 (IA), n = 12.5 rev/s: N_ice = 2 * 0.3 * 1.2 * 6e6 * 12.5 = 5.4e7
+    d = example("polar_tug.yaml")
+    d["propeller"].update(location="wing", azimuthing=True, shaft_depth="3.0 m")
+    item(d, "elastic coupling")["T_KV"] = "20 kN*m"
+    spec, line, plan = model_of(d)
+    ev = evaluate(spec, line, plan, synthetic_scan(plan, line, TUG_PEAKS))
+    f = by_id(ev)["elastic coupling/coupling-fatigue-T_KV"]
+    basis = f["details"]["n_ice_basis"]
+    assert (basis["k1"], basis["k2"], basis["k3"]) == (2.0, pytest.approx(0.3), 1.2)
+    assert f["details"]["n_ice"] == pytest.approx(5.4e7, rel=1e-12)
+    # and the fatigue demand follows: 1.5 * Q_Amax * (1 - ln 1e6 / ln(Z N_ice)), Q_Amax = 24 kN*m
+    assert f["demand"] == pytest.approx(1.5 * 24e3 * (1 - math.log(1e6) / math.log(4 * 5.4e7)), rel=1e-12)
+    # without the factors: 1 each, and the card says which were not given
+    spec0, line0, plan0 = model_of(example("polar_tug.yaml"))
+    doc = build_results(spec0, line0, plan0, synthetic_scan(plan0, line0, TUG_PEAKS))
+    n0 = doc["rule_loads"]["n_ice"]
+    assert (n0["k1"], n0["k2"], n0["k3"], n0["value"]) == (1.0, 1.0, 1.0, pytest.approx(6e6 * 12.5))
+    assert any("propeller.location not given" in x for x in n0["notes"])
+    # UR I3 Rev.2 Icebreaker notation: N_ice x 3 (PC5: N_class 11e6 at the ducted example's MCR speed)
+    pc = example("pc5_ducted.yaml")
+    pc["vessel"]["icebreaker"] = True
+    analysis = {**SMALL_ANALYSIS, "speeds": {"from": "120 rpm", "to": "150 rpm", "step": "30 rpm"}}
+    analysis["inclinations"] = None
+    spec1, line1, plan1 = model_of(pc, analysis)
+    peaks = {s.name: 1e6 for s in line1.springs}
+    doc1 = build_results(spec1, line1, plan1, synthetic_scan(plan1, line1, peaks))
+    n1 = doc1["rule_loads"]["n_ice"]
+    n_rev = line1.propeller.rated_speed / (2 * math.pi)
+    assert n1["icebreaker_factor"] == 3.0 and n1["value"] == pytest.approx(3 * 11e6 * n_rev, rel=1e-12)
+    # the Icebreaker notation is UR I3's: refused under FSICR, at its field
+    bad = example("polar_tug.yaml")
+    bad["vessel"]["icebreaker"] = True
+    from shaftcheck.errors import SpecError
+
+    with pytest.raises(SpecError, match=r"vessel\.icebreaker: the Icebreaker notation"):
+        model_of(bad)

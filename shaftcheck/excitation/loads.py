@@ -157,6 +157,7 @@ def blade_force_for_spec(
         prop.blades,
         prop.kind,
         spec.vessel.ice_class,
+        icebreaker=spec.vessel.icebreaker,
         allow_unverified=allow_unverified,
         rules=rs,
     )

@@ -1043,6 +1043,7 @@ class DossierBuilder:
             f_b=fb if isinstance(fb, Mapping) else None,
             f_b_inputs=fb_inputs,
             bending=_g(rl, "bending"),
+            n_ice=_g(rl, "n_ice"),
         )
 
     # ---- excitation ---------------------------------------------------------------------------------

@@ -115,6 +115,10 @@ class Vessel(StrictModel):
     )
     project: str | None = Field(default=None, max_length=200, description="project or hull number")
     author: str | None = Field(default=None, max_length=200, description="name printed as the author")
+    icebreaker: bool = Field(
+        default=False,
+        description="Polar Class ship with the Icebreaker notation (UR I3 Rev.2: F_b x 1.1, N_ice x 3)",
+    )
 
     @field_validator("date")
     @classmethod
@@ -135,6 +139,15 @@ class Vessel(StrictModel):
                     (
                         ("ice_class",),
                         f"ice class {self.ice_class!r} is a Polar Class: use rules 'iacs-ur-i3-rev2'",
+                    )
+                ]
+            )
+        if self.icebreaker and self.rules != "iacs-ur-i3-rev2":
+            raise FieldError(
+                [
+                    (
+                        ("icebreaker",),
+                        "the Icebreaker notation's factors are those of IACS UR I3 (rules: iacs-ur-i3-rev2)",
                     )
                 ]
             )
@@ -252,6 +265,17 @@ class Propeller(StrictModel):
     harmonics: list[PropellerHarmonic] = Field(
         default_factory=list,
         description="blade-rate torque excitation (the propeller maker's or the wake-field estimate)",
+    )
+    location: Literal["centre", "wing", "pulling"] | None = Field(
+        default=None,
+        description="for N_ice's k1: centre or wing propeller running bow first, or a pulling propeller "
+        "(also a bow propeller, or any in stern-first operation); default: k1 = 1, said on the cards",
+    )
+    azimuthing: bool = Field(default=False, description="azimuthing propulsor (N_ice's k3 = 1.2)")
+    shaft_depth: Length | None = Field(
+        default=None,
+        gt=0,
+        description="depth h0 of the propeller centreline at the lower ice waterline, for N_ice's k2 [m]",
     )
 
     @model_validator(mode="after")

@@ -597,7 +597,7 @@ def evaluate(
         return finish()
 
     blades = line.propeller.blades
-    n_ice = qty.reference_n_ice(spec, rules, line.propeller.rated_speed)
+    n_ice, n_ice_info = qty.n_ice_for_spec(spec, rules, line.propeller.rated_speed)
     baltic_note = (
         "FSICR 2017 gives no criterion for this component; the IACS UR I3 Rev.2 criterion is applied"
         if rules.name == FSICR
@@ -689,7 +689,7 @@ def evaluate(
                 fatigue_made = len(missing) < 3
                 details = {"T_Kmax": part.T_Kmax, "T_KN": part.T_KN}
                 if fatigue_made:  # N_ice and Z enter the fatigue checks only
-                    details = {"n_ice": n_ice, "blades": blades, **details}
+                    details = {"n_ice": n_ice, "n_ice_basis": n_ice_info, "blades": blades, **details}
                 checks_of_part = coupling_checks(part, peak[0], amp[0], blades, n_ice, ur_i3)
                 add(checks_of_part, i, part, baltic_note, details)
             elif part.kind == "clutch":

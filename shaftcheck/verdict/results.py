@@ -195,9 +195,12 @@ def _milling(plan: ScanPlan, c: int):  # -> MillingParameters
     return MillingParameters(**m)
 
 
-def rule_loads_section(spec: Spec, plan: ScanPlan, shortcut: dict[str, Any]) -> dict[str, Any]:
+def rule_loads_section(
+    spec: Spec, plan: ScanPlan, shortcut: dict[str, Any], n_ice: dict[str, Any] | None = None
+) -> dict[str, Any]:
     """Q_max with its derivation, per case the milling parameters and sequence summary, Q_emax, the
-    no-resonance estimate and the blade force F_b used by the bending model."""
+    no-resonance estimate, the blade force F_b used by the bending model and N_ice with its factors
+    (``quantities.n_ice_for_spec`` at the model's propeller MCR speed, as the checks use it)."""
     from shaftcheck import excitation as exc
     from shaftcheck.errors import RulesError
 
@@ -220,6 +223,7 @@ def rule_loads_section(spec: Spec, plan: ScanPlan, shortcut: dict[str, Any]) -> 
         "shortcut": shortcut,
         "F_b": fb,
         "F_b_note": fb_note,
+        "n_ice": n_ice,
         "bending": dict(plan.bending),
     }
 
@@ -370,6 +374,9 @@ def build_results(
     modes = modal_results(line, joint_betas)
     campbells = campbell_results(spec, line, modes, joint_betas)
     ev = evaluate(spec, line, plan, scan, campbells)
+    from shaftcheck.rules import load_ruleset
+
+    _n_ice, n_ice_info = qty.n_ice_for_spec(spec, load_ruleset(spec.vessel.rules), line.propeller.rated_speed)
     from shaftcheck.model.assemble import operating_speed_range
     from shaftcheck.model.campbell import campbell
 
@@ -393,7 +400,7 @@ def build_results(
                 for c in design.first_blade_order_resonances(line.propeller.bollard_speed or op[1])
             ],
         },
-        "rule_loads": rule_loads_section(spec, plan, ev.shortcut),
+        "rule_loads": rule_loads_section(spec, plan, ev.shortcut, n_ice_info),
         "excitation_curves": excitation_curves_section(plan, line.propeller.blades),
         "scan": scan_section(scan),
     }
