@@ -132,7 +132,7 @@ def test_pdf_opens_with_vessel_sections_verdict_and_page_count(doc, pdf_text):
     for _, title in SECTIONS:
         assert title in text, title
     assert doc["verdict"]["status"].upper() in text
-    # cover + contents + 14 sections, each starting a page, with 21 figures and 10 check cards: the main
+    # cover + contents + 14 sections, each starting a page, with 22 figures and 16 check cards: the main
     # example's dossier of this grid has 30-36 pages (33 when this test was written); 24-48 leaves room
     # for layout changes while still catching a lost section or a page per table row
     assert 24 <= len(pdf_text) <= 48
@@ -165,7 +165,7 @@ def test_pdf_has_every_figure_as_one_image_at_print_resolution(rendered):
                 images[names[name]] = (int(obj["/Width"]), int(obj["/Height"]))
         content = page.get_contents().get_data().decode("latin-1")
         drawn += [names[n] for n in re.findall(r"(/\w+)\s+Do\b", content) if n in names]
-    assert len(images) == 21 and sorted(drawn) == sorted(images)  # each drawn once
+    assert len(images) == 22 and sorted(drawn) == sorted(images)  # each drawn once
     width = round(PRINT_DPI * PRINT_WIDTH_MM / 25.4)
     assert all(abs(w - width) <= 1 and 0.1 * w < h < 1.5 * w for w, h in images.values()), images
 
@@ -193,6 +193,8 @@ def expected_figures(doc: dict[str, Any]) -> list[str]:
     titles += ["Speed drop"]
     titles += [f"Dangerous phase of {s}" for s in springs]
     titles += [f"Worst case of {', '.join(h['components'])}" for h in doc["post"]["histories"]]
+    if any(any(h.get("bending_moment") or []) for h in doc["post"]["histories"]):
+        titles += ["Ice bending moment against propeller angle"]
     titles += ["Band amplitudes against inclination"]
     titles += [
         f"Torsional vibration stress of {c['component']}"
@@ -210,7 +212,7 @@ def test_every_figure_is_in_the_html(doc, html):
     assert [int(n) for n, _ in captions] == list(range(1, len(titles) + 1))
     assert [t for _, t in captions] == titles
     # this document: 4 cases, 4 springs, 1 moving joint, 2 worst-case histories, 1 UR M68 shaft -> 21
-    assert len(titles) == 21
+    assert len(titles) == 22
 
 
 def test_html_is_self_contained(html):
@@ -535,17 +537,17 @@ def _inline_svgs(html: str) -> dict[str, str]:
 
 def test_figures_drawn_in_this_process_are_those_the_pool_drew(doc, html, first_drawer, figure_cache):
     # the dossier's figures were drawn by two worker processes (first render, into the figure cache), as
-    # SVG and PNG; one figure of every figure function (the dossier has 10) drawn again here, serially,
+    # SVG and PNG; one figure of every figure function (the dossier has 11) drawn again here, serially,
     # gives the same SVG and the same PNG byte for byte
-    assert first_drawer.stats["workers"] == 2 and first_drawer.stats["drawn"] == 21
+    assert first_drawer.stats["workers"] == 2 and first_drawer.stats["drawn"] == 22
     first = {}
     for f in _jobs(doc):
         first.setdefault(f.job.function, f)
     figs = list(first.values())
-    assert len(figs) == 10
+    assert len(figs) == 11
     serial = FigureDrawer(None, workers=1)
     drawn = serial.draw_formats([f.job for f in figs], ("svg", "png"))
-    assert serial.stats["drawn"] == 10 and serial.stats["workers"] == 0
+    assert serial.stats["drawn"] == 11 and serial.stats["workers"] == 0
     inline = _inline_svgs(html)
     assert [prefix_ids(d["svg"], f.key) for d, f in zip(drawn, figs, strict=True)] == [
         inline[f.key] for f in figs
@@ -619,12 +621,12 @@ def test_cached_render_redraws_nothing_and_gives_the_same_html(doc, html, figure
     monkeypatch.setattr(draw, "draw_job", no_drawing)
     drawer = FigureDrawer(figure_cache, workers=2)
     assert render_html(doc, EPOCH, drawer) == html
-    assert drawer.stats == {"figures": 21, "hits": 21, "drawn": 0, "workers": 0, "cache_errors": 0}
+    assert drawer.stats == {"figures": 22, "hits": 22, "drawn": 0, "workers": 0, "cache_errors": 0}
     # the PDF's PNGs are in the cache too
     drawer = FigureDrawer(figure_cache, workers=2)
     drawn = drawer.draw_formats([f.job for f in _jobs(doc)], ("svg", "png"))
     assert all(d["png"].startswith(b"\x89PNG") for d in drawn)
-    assert drawer.stats == {"figures": 21, "hits": 21, "drawn": 0, "workers": 0, "cache_errors": 0}
+    assert drawer.stats == {"figures": 22, "hits": 22, "drawn": 0, "workers": 0, "cache_errors": 0}
 
 
 def test_report_cli_takes_figures_from_the_cache_next_to_the_results(
@@ -984,3 +986,16 @@ def test_a_propeller_stall_is_a_finding_on_the_cover(doc):
     assert "may not be sufficiently powered for the intended service task (KR Ch 1 605.6(4))" in cover
     d["verdict"]["notices"] = notices
     assert "Propeller stall:" not in _text(render_html(d, EPOCH))
+
+
+def test_propeller_angle_of_the_bending_moment_figure_is_the_integral_of_the_speed():
+    # constant 600 rpm = 3600 deg/s: 0.1 s after the first impact the propeller has turned 360 deg;
+    # the angle is measured from t = 0 (negative before it)
+    from shaftcheck.report.figures import propeller_angle_deg
+
+    t = np.linspace(-0.05, 0.1, 151)
+    ang = propeller_angle_deg(t, np.full(t.size, 600.0))
+    assert ang[-1] == pytest.approx(360.0, rel=1e-12) and ang[0] == pytest.approx(-180.0, rel=1e-12)
+    # a speed falling linearly from 600 to 0 rpm over 0.1 s: half of it, 180 deg (trapezoids are exact)
+    t = np.linspace(0.0, 0.1, 11)
+    assert propeller_angle_deg(t, 600.0 * (1 - t / 0.1))[-1] == pytest.approx(180.0, rel=1e-12)

@@ -1303,6 +1303,24 @@ class DossierBuilder:
                 "moves."
             )
         )
+        bent = [h for h in hist if any(abs(float(x)) > 0.0 for x in (h.get("bending_moment") or []))]
+        if bent:
+            largest = [max(map(abs, map(float, h["bending_moment"]))) for h in bent]
+            peaks = "; ".join(
+                f"worst of {', '.join(map(str, h.get('components', [])))}: {knm(m)} kN·m"
+                for h, m in zip(bent, largest, strict=True)
+            )
+            items.append(
+                self.n.figure(
+                    job("bending_moment_figure", bent),
+                    "Ice bending moment against propeller angle",
+                    "The ice bending moment on the moving inclination (the axial part of the blade ice loads "
+                    "times their radius, section "
+                    f"{SECTION_NUMBER['loads']}) through the ice sequences of the histories above, against "
+                    "the propeller angle turned since the first impact (the integral of the propeller "
+                    f"speed). Largest |M|: {peaks}.",
+                )
+            )
         self.section("histories", None, figures=items, no_beta=no_beta)
 
     # ---- bands --------------------------------------------------------------------------------------

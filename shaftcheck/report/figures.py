@@ -578,6 +578,46 @@ def time_history_figure(history: Mapping[str, Any], highlight: Sequence[str] = (
     return fig
 
 
+def propeller_angle_deg(t: Sequence[float], prop_speed_rpm: Sequence[float]) -> np.ndarray:
+    """Propeller angle turned since t = 0 (the first ice impact) [deg], by the trapezoidal integral of
+    its speed [rpm] (6 deg per revolution per minute and second); negative before t = 0."""
+    tt = np.asarray(t, dtype=float)
+    n = np.asarray(prop_speed_rpm, dtype=float)
+    if tt.size == 0:
+        return tt
+    ang = np.concatenate([[0.0], np.cumsum(0.5 * (n[1:] + n[:-1]) * np.diff(tt))]) * 6.0
+    i0 = int(np.argmin(np.abs(tt)))  # the sample at (or nearest) t = 0
+    return ang - ang[i0]
+
+
+def bending_moment_figure(histories: Sequence[Mapping[str, Any]]) -> Figure:
+    """Ice bending moment on the moving inclination against the propeller angle since the first impact,
+    one curve per worst-case history (each at its own inclination beta0, case and speed).
+
+    ``histories``: entries of ``post.histories`` with ``t`` [s], ``prop_speed_rpm`` and
+    ``bending_moment`` [N*m].
+    """
+    fig = Figure(figsize=(FIG_WIDTH, 2.9), layout="constrained")
+    ax = fig.subplots()
+    for k, h in enumerate(histories):
+        m = np.asarray(h.get("bending_moment") or [], dtype=float)
+        if m.size == 0:
+            continue
+        ang = propeller_angle_deg(h.get("t", []), h.get("prop_speed_rpm", []))
+        keep = ang >= 0.0
+        label = (
+            f"worst of {', '.join(map(str, h.get('components', [])))}: case {h.get('case')}, "
+            f"{float(h.get('speed_rpm', 0.0)):g} rpm, β0 = {float(h.get('beta0_deg', 0.0)):g}°"
+        )
+        ax.plot(ang[keep], m[keep] / 1e3, lw=0.9, color=f"C{k % 10}", label=label)
+    ax.axhline(0.0, color="0.6", lw=0.6)
+    ax.set_xlabel("propeller angle since the first ice impact [deg]")
+    ax.set_ylabel("bending moment [kN·m]")
+    _finish(ax, legend=False)
+    _legend_below(fig, [ax], ncol=2)
+    return fig
+
+
 # --------------------------------------------------------------------------------------------------
 # band amplitudes
 
