@@ -177,11 +177,12 @@ def rules_requirements(
     shaftcheck answers it."""
     from dataclasses import asdict
 
+    from shaftcheck.spec.schema import RULE_SETS
     from shaftcheck.verdict.requirements import requirements_catalogue
 
-    if name not in ("fsicr-2017", "iacs-ur-i3-rev2"):
+    if name not in RULE_SETS:
         common.fail(
-            f"{name!r} is not an ice-class rule set (fsicr-2017 or iacs-ur-i3-rev2)",
+            f"{name!r} is not an ice-class rule set ({' or '.join(RULE_SETS)})",
             common.Exit.BAD_INPUT,
             as_json,
         )

@@ -43,6 +43,7 @@ from shaftcheck.cli.common import (
     stdout_console,
 )
 from shaftcheck.errors import ShaftcheckError
+from shaftcheck.verdict.document import NOT_CHECKED
 
 FORMATS = ("pdf", "html", "json", "junit")
 TABLE_WIDTH = 160  # characters, when stdout is not a terminal (logs, CI)
@@ -134,7 +135,7 @@ def _summary_table(doc: dict[str, Any]) -> Table:
 
 def _unchecked_table(doc: dict[str, Any]) -> Table | None:
     """The requirements in scope that were not checked (why, and the missing fields), or None."""
-    rows = [r for r in doc.get("requirements", []) if r.get("status") == "not checked"]
+    rows = [r for r in doc.get("requirements", []) if r.get("status") == NOT_CHECKED]
     if not rows:
         return None
     table = Table(title="requirements not checked (the verdict is incomplete)", title_justify="left")
@@ -181,7 +182,7 @@ def _json_summary(
         "not_checked": [
             {k: r.get(k) for k in ("id", "title", "clause", "reason", "missing")}
             for r in doc.get("requirements", [])
-            if r.get("status") == "not checked"
+            if r.get("status") == NOT_CHECKED
         ],
         "notices": v["notices"],
         "shortcut_applicable": doc["rule_loads"]["shortcut"]["applicable"],

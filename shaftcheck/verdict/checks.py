@@ -83,6 +83,7 @@ class Evaluation:
     verdict: dict[str, Any]
     shortcut: dict[str, Any] = field(default_factory=dict)
     requirements: list[dict[str, Any]] = field(default_factory=list)
+    n_ice: dict[str, Any] = field(default_factory=dict)  # quantities.n_ice_for_spec: value and factors
 
     @property
     def exit_code(self) -> int:
@@ -588,16 +589,16 @@ def evaluate(
     shortcut = shortcut_summary(spec, line, plan, scan, rules, campbells, peaks)
     q_r = {r["component"]: r["Q_r"] for r in shortcut["components"]}
     checks: list[dict[str, Any]] = []
+    n_ice, n_ice_info = qty.n_ice_for_spec(spec, rules, line.propeller.rated_speed)
 
     def finish() -> Evaluation:
         rows = rq.assess(spec, checks, notices)
-        return Evaluation(checks, _verdict(checks, scan, notices, plan, rows), shortcut, rows)
+        return Evaluation(checks, _verdict(checks, scan, notices, plan, rows), shortcut, rows, n_ice_info)
 
     if not scan.ok.any():
         return finish()
 
     blades = line.propeller.blades
-    n_ice, n_ice_info = qty.n_ice_for_spec(spec, rules, line.propeller.rated_speed)
     baltic_note = (
         "FSICR 2017 gives no criterion for this component; the IACS UR I3 Rev.2 criterion is applied"
         if rules.name == FSICR

@@ -11,8 +11,10 @@ from __future__ import annotations
 
 from typing import Any
 
+from shaftcheck.verdict.document import NOT_APPLICABLE, NOT_CHECKED, OUTSIDE_SCOPE, PASS
+
 # requirement statuses that answer a requirement; a row that leaves them for "not checked" lost coverage
-ANSWERED = ("pass", "not applicable", "outside scope")
+ANSWERED = (PASS, NOT_APPLICABLE, OUTSIDE_SCOPE)
 
 
 def _changed(a: float | None, b: float | None, rel_tol: float) -> bool:
@@ -103,7 +105,7 @@ def diff_results(old: dict[str, Any], new: dict[str, Any], rel_tol: float = 1e-9
                     "old": so,
                     "new": sn,
                     "reason": rb[rid].get("reason") if rid in rb else None,
-                    "coverage_lost": sn == "not checked" and (so is None or so in ANSWERED),
+                    "coverage_lost": sn == NOT_CHECKED and (so is None or so in ANSWERED),
                 }
             )
     regressions = sum(1 for f in flips if f["direction"] == "pass->fail")

@@ -15,6 +15,15 @@ from shaftcheck.errors import ShaftcheckError
 
 SCHEMA = "shaftcheck.results/1"
 
+# the statuses of a requirement row (``requirements[].status``; docs/verdict.md §9), here so that the
+# readers of a document (JUnit, diff, the terminal) share them with the verdict that writes them
+PASS = "pass"
+FAIL = "fail"
+NOT_APPLICABLE = "not applicable"
+NOT_CHECKED = "not checked"
+OUTSIDE_SCOPE = "outside scope"
+STATUSES = (PASS, FAIL, NOT_APPLICABLE, NOT_CHECKED, OUTSIDE_SCOPE)
+
 
 class ResultsError(ShaftcheckError):
     """A results document cannot be read or is not a shaftcheck results document."""

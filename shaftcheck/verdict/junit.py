@@ -17,6 +17,7 @@ import xml.etree.ElementTree as ET
 from typing import Any
 
 from shaftcheck.atomic import write_bytes
+from shaftcheck.verdict.document import FAIL, NOT_CHECKED, PASS
 from shaftcheck.verdict.text import check_message, format_point
 
 
@@ -35,8 +36,8 @@ def junit_xml(doc: dict[str, Any]) -> bytes:
     verdict = doc.get("verdict", {})
     failures = doc.get("scan", {}).get("failures", [])
     vessel = doc.get("vessel", {})
-    rows = [r for r in doc.get("requirements", []) if r.get("status") not in ("pass", "fail")]
-    unchecked = [r for r in rows if r["status"] == "not checked"]
+    rows = [r for r in doc.get("requirements", []) if r.get("status") not in (PASS, FAIL)]
+    unchecked = [r for r in rows if r["status"] == NOT_CHECKED]
     n_fail = sum(1 for c in checks if not c["passed"])
     n_err = len(failures) + len(unchecked)
     n_skip = len(rows) - len(unchecked)
@@ -110,7 +111,7 @@ def junit_xml(doc: dict[str, Any]) -> bytes:
             },
         )
         where = f"{r['rule_set']} {r['clause']}"
-        if r["status"] == "not checked":
+        if r["status"] == NOT_CHECKED:
             err = ET.SubElement(
                 case, "error", {"message": f"NOT CHECKED: {r.get('reason')}", "type": "not checked"}
             )

@@ -34,13 +34,14 @@ from pydantic import BaseModel
 
 from shaftcheck.rules.ruleset import MAKER, Requirement, requirements_for
 from shaftcheck.spec.schema import ScopeExclusion, Spec
-
-PASS = "pass"
-FAIL = "fail"
-NOT_APPLICABLE = "not applicable"
-NOT_CHECKED = "not checked"
-OUTSIDE_SCOPE = "outside scope"
-STATUSES = (PASS, FAIL, NOT_APPLICABLE, NOT_CHECKED, OUTSIDE_SCOPE)
+from shaftcheck.verdict.document import (
+    FAIL,
+    NOT_APPLICABLE,
+    NOT_CHECKED,
+    OUTSIDE_SCOPE,
+    PASS,
+    STATUSES,
+)
 
 KIND_LABEL = {"cardan": "Cardan joint", "shaft": "shaft section"}
 

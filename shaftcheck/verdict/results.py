@@ -200,7 +200,7 @@ def rule_loads_section(
 ) -> dict[str, Any]:
     """Q_max with its derivation, per case the milling parameters and sequence summary, Q_emax, the
     no-resonance estimate, the blade force F_b used by the bending model and N_ice with its factors
-    (``quantities.n_ice_for_spec`` at the model's propeller MCR speed, as the checks use it)."""
+    (the one the checks used, ``Evaluation.n_ice``)."""
     from shaftcheck import excitation as exc
     from shaftcheck.errors import RulesError
 
@@ -374,9 +374,6 @@ def build_results(
     modes = modal_results(line, joint_betas)
     campbells = campbell_results(spec, line, modes, joint_betas)
     ev = evaluate(spec, line, plan, scan, campbells)
-    from shaftcheck.rules import load_ruleset
-
-    _n_ice, n_ice_info = qty.n_ice_for_spec(spec, load_ruleset(spec.vessel.rules), line.propeller.rated_speed)
     from shaftcheck.model.assemble import operating_speed_range
     from shaftcheck.model.campbell import campbell
 
@@ -400,7 +397,7 @@ def build_results(
                 for c in design.first_blade_order_resonances(line.propeller.bollard_speed or op[1])
             ],
         },
-        "rule_loads": rule_loads_section(spec, plan, ev.shortcut, n_ice_info),
+        "rule_loads": rule_loads_section(spec, plan, ev.shortcut, ev.n_ice),
         "excitation_curves": excitation_curves_section(plan, line.propeller.blades),
         "scan": scan_section(scan),
     }
