@@ -21,6 +21,11 @@ Importing this package configures numba once, before any kernel is compiled (doc
   kernels of the eight most recently used solver versions are kept; older ones are removed. When
   that directory cannot be created or written, numba's own rules apply (next to the source if
   writable, else its user-wide cache).
+* **Kernels compiled at installation.** A wheel built by ``pip install .`` carries the kernels
+  compiled for the building machine (``hatch_build.py``, ``shaftcheck.precompile``) in
+  ``shaftcheck/_kernels/<solver hash>/``; the first import copies them into the per-user directory
+  (the package directory is only read), so the first analysis does not compile. Where numba's key
+  does not match (another processor, another numba version), it compiles as without them.
 """
 
 from __future__ import annotations
@@ -74,8 +79,65 @@ def _configure_vector_width() -> None:
         os.environ["NUMBA_CPU_FEATURES"] = features + ",-prefer-256-bit"
 
 
+def bundled_kernels(stamp: str) -> Path | None:
+    """The kernels compiled into an installed wheel for this solver version (``hatch_build.py``):
+    ``shaftcheck/_kernels/<stamp>`` of this package, else of a shaftcheck installed on ``sys.path``
+    (a source checkout run next to its installed wheel: the content hash makes them the same
+    kernels). None when there are none."""
+    here = Path(__file__).resolve().parent.parent / "_kernels" / stamp
+    candidates = [here] + [Path(p) / "shaftcheck" / "_kernels" / stamp for p in sys.path if p]
+    for c in candidates:
+        try:
+            if c.is_dir():
+                return c
+        except OSError:
+            continue
+    return None
+
+
+def seed_from_bundled(root: Path, src: Path | None) -> int:
+    """Copy the bundled kernels ``src`` of this solver version into the per-user cache ``root`` once
+    (the installed package is only read); returns the number of files copied. Files the cache has
+    are kept; each file is written under a temporary name and renamed, data files before the
+    indexes that name them, so that a process reading the cache meanwhile finds whole files or
+    none (and then compiles)."""
+    marker = root / ".seeded"
+    if src is None or marker.exists():
+        return 0
+    import shutil
+
+    copied = 0
+    try:
+        files = sorted(f for f in src.rglob("*") if f.is_file() and f.suffix in (".nbc", ".nbi"))
+        files.sort(key=lambda f: f.suffix == ".nbi")  # data (.nbc) first, indexes last
+        for f in files:
+            dst = root / f.relative_to(src)
+            if dst.exists():
+                continue
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            tmp = dst.with_name(f".{dst.name}.{os.getpid()}.tmp")
+            shutil.copyfile(f, tmp)
+            os.replace(tmp, dst)
+            copied += 1
+        marker.write_bytes(b"")
+    except OSError:
+        pass  # best effort: what is missing is compiled on first use
+    return copied
+
+
 # the modules numba compiles kernels from, and the records module whose constants they compile in
 KERNEL_MODULES = ("lanemath", "linalg", "march", "newton", "records", "residual")
+
+
+def kernel_stamp() -> str:
+    """The solver version of the compiled kernels: a hash of the content of KERNEL_MODULES."""
+    solver_dir = Path(__file__).resolve().parent
+    digest = hashlib.sha256()
+    for name in sorted(KERNEL_MODULES):
+        source = solver_dir / f"{name}.py"
+        digest.update(source.name.encode())
+        digest.update(source.read_bytes())
+    return digest.hexdigest()[:20]
 
 
 def _install_cache_locator() -> None:
@@ -86,12 +148,7 @@ def _install_cache_locator() -> None:
         return
     solver_dir = Path(__file__).resolve().parent
     try:
-        digest = hashlib.sha256()
-        for name in sorted(KERNEL_MODULES):
-            source = solver_dir / f"{name}.py"
-            digest.update(source.name.encode())
-            digest.update(source.read_bytes())
-        stamp = digest.hexdigest()[:20]
+        stamp = kernel_stamp()
     except OSError:
         return
     root = cache_directory() / stamp
@@ -103,6 +160,7 @@ def _install_cache_locator() -> None:
     except OSError:
         return  # not writable: numba's own locators apply
     _prune_old_kernels(root)
+    seed_from_bundled(root, bundled_kernels(stamp))
 
     class ContentCacheLocator(caching._CacheLocator):
         """Cache files of a shaftcheck kernel module in ``root/<solver hash>/<module>``."""
