@@ -1,13 +1,13 @@
 """Wheel build hook: compile the solver kernels into the wheel (docs/performance.md, "Compilation and
 its cache").
 
-``pip install .`` builds a wheel; this hook runs ``python -m shaftcheck.precompile`` on the source tree
-in the build environment (which holds the project's runtime dependencies, the versions the installation
-resolves as well) and puts the compiled kernels into the wheel as ``shaftcheck/_kernels/<solver
-hash>/``. The first import of ``shaftcheck.solver`` copies them into the per-user kernel cache, so the
-first analysis after installation does not compile. Numba keys every cached kernel by its version and
-the processor: a wheel installed on another machine, or next to another numba, compiles on first use
-as it would without this hook.
+``pip install .`` builds a wheel; this hook runs ``python -m shaftcheck.precompile`` on the source
+tree in the build environment (which holds the runtime dependencies it imports, with the project's
+own specifiers, so in the versions the installation resolves too) and puts the compiled kernels into
+the wheel as ``shaftcheck/_kernels/<solver hash>/``. The first import of ``shaftcheck.solver`` copies
+them into the per-user kernel cache, so the first analysis after installation does not compile.
+Numba keys every cached kernel by its version and the processor: a wheel installed on another
+machine, or next to another numba, compiles on first use as it would without this hook.
 
 Skipped for editable installs (the sources change; they compile on first use) and when
 ``SHAFTCHECK_PRECOMPILE=0``. A failure to compile never fails the build: the wheel is then built
@@ -39,7 +39,9 @@ class KernelBuildHook(BuildHookInterface):
             return
         out = Path(tempfile.mkdtemp(prefix="shaftcheck-kernels-"))
         self._kernels = out
-        env = {**os.environ, "PYTHONPATH": self.root}
+        # the source tree first; pip's build environment reaches the interpreter through PYTHONPATH too
+        path = [self.root, *(p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p)]
+        env = {**os.environ, "PYTHONPATH": os.pathsep.join(path)}
         env.pop("SHAFTCHECK_CACHE_DIR", None)
         self.app.display_info("shaftcheck: compiling the solver kernels into the wheel (about 2 min)")
         proc = subprocess.run(

@@ -111,3 +111,17 @@ def test_a_wheel_install_compiles_nothing_for_its_first_simulation(tmp_path):
     assert out["stamp"] == kernel_stamp()  # the wheel was built from these kernel sources
     assert Path(out["bundled"]) == package / "_kernels" / out["stamp"], out
     assert out["compiled"] == [], out
+
+
+def test_the_wheel_build_compiles_with_the_runtime_dependencies_as_the_project_declares_them():
+    """The build hook's environment must resolve numba and numpy as the installation does: its
+    dependencies are runtime dependencies, with the same specifiers."""
+    import tomllib
+
+    project = tomllib.loads((REPO / "pyproject.toml").read_text())
+    hook = project["tool"]["hatch"]["build"]["targets"]["wheel"]["hooks"]["custom"]
+    runtime = set(project["project"]["dependencies"])
+    assert hook["path"] == "hatch_build.py" and (REPO / hook["path"]).is_file()
+    assert {"numba>=0.59", "numpy>=1.26", "llvmlite"} <= set(hook["dependencies"])
+    assert set(hook["dependencies"]) <= runtime, set(hook["dependencies"]) - runtime
+    assert "hatch_build.py" in project["tool"]["hatch"]["build"]["targets"]["sdist"]["include"]
