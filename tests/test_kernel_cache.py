@@ -125,3 +125,15 @@ def test_the_wheel_build_compiles_with_the_runtime_dependencies_as_the_project_d
     assert {"numba>=0.59", "numpy>=1.26", "llvmlite"} <= set(hook["dependencies"])
     assert set(hook["dependencies"]) <= runtime, set(hook["dependencies"]) - runtime
     assert "hatch_build.py" in project["tool"]["hatch"]["build"]["targets"]["sdist"]["include"]
+
+
+def test_a_run_that_will_compile_says_so_once_the_cache_holds_the_kernels_it_does_not(tmp_path, monkeypatch):
+    from shaftcheck.solver import compile_notice, kernels_cached
+
+    monkeypatch.setenv("SHAFTCHECK_CACHE_DIR", str(tmp_path))
+    assert not kernels_cached()
+    line = compile_notice()
+    assert line is not None and "compiling the solver kernels" in line and str(tmp_path) in line
+    (tmp_path / kernel_stamp() / "march").mkdir(parents=True)
+    (tmp_path / kernel_stamp() / "march" / "march.march-march.py311.nbi").write_bytes(b"")
+    assert kernels_cached() and compile_notice() is None

@@ -567,6 +567,11 @@ def _run(
         f"x {len(plan.betas)} inclination(s)), {len(plan.phases_deg)} phases each; executor {ex}"
         + (" (QUICK scan: not for submission)" if quick else "")
     )
+    from shaftcheck.solver import compile_notice
+
+    notice_line = compile_notice()
+    if notice_line:
+        say(notice_line)
     progress, bar = _progress_bar(not quiet and console.is_terminal)
     state.stage = SCAN
     try:

@@ -61,6 +61,11 @@ def simulate(
         if problem:
             fail(f"--beta {beta:g}: {problem}", Exit.BAD_INPUT, as_json)
         warn_if_large_inclination(beta)
+    from shaftcheck.solver import compile_notice
+
+    notice_line = compile_notice()
+    if notice_line and not as_json:
+        console.print(notice_line, markup=False, highlight=False)
     try:
         line = build_model(spec)
         result = simulate_point(spec, line, case, speed, phase % 360.0, beta)

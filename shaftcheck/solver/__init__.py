@@ -140,6 +140,25 @@ def kernel_stamp() -> str:
     return digest.hexdigest()[:20]
 
 
+def kernels_cached() -> bool:
+    """Whether the per-user cache holds compiled kernels of this solver version (an index of
+    ``march``, the largest); False means the first analysis of this process compiles them."""
+    try:
+        return any((cache_directory() / kernel_stamp() / "march").glob("*.nbi"))
+    except OSError:
+        return False
+
+
+def compile_notice() -> str | None:
+    """A line for the user when the coming analysis will compile the kernels, else None."""
+    if kernels_cached():
+        return None
+    return (
+        "compiling the solver kernels for this machine: once, 1.5-2 minutes "
+        f"(cached in {cache_directory()}; a wheel install from pip compiles them at installation)"
+    )
+
+
 def _install_cache_locator() -> None:
     """Register a numba cache locator for shaftcheck's own modules (module docstring)."""
     try:
