@@ -30,9 +30,32 @@ def spec_file(examples: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
     return path
 
 
+# The same point is asked for by several tests; a simulation is deterministic (same input, same bits),
+# so each distinct command and each distinct simulate_point call runs once per module.
+_RUNS: dict[tuple[str, ...], tuple[int, str]] = {}
+_POINTS: dict[tuple[str, float], object] = {}
+
+
 def simulate(spec_file: Path, *args: str) -> tuple[int, dict]:
-    r = CliRunner().invoke(app, ["simulate", str(spec_file), "--case", "1", "--json", *args])
-    return r.exit_code, json.loads(r.stdout)
+    key = (str(spec_file), *args)
+    if key not in _RUNS:
+        r = CliRunner().invoke(app, ["simulate", str(spec_file), "--case", "1", "--json", *args])
+        _RUNS[key] = (r.exit_code, r.stdout)
+    code, out = _RUNS[key]
+    return code, json.loads(out)
+
+
+def point_450(spec_file: Path):
+    """simulate_point at case 1, 450 rpm, phase 0, design beta: the point ``simulate --speed 450`` runs."""
+    from shaftcheck.model import build_model
+    from shaftcheck.pipeline import simulate_point
+    from shaftcheck.spec import load_spec
+
+    key = (str(spec_file), 450.0)
+    if key not in _POINTS:
+        spec = load_spec(spec_file)
+        _POINTS[key] = simulate_point(spec, build_model(spec), 1, 450.0, 0.0, None)
+    return _POINTS[key]
 
 
 def test_default_inclination_is_each_joints_design_beta(spec_file: Path) -> None:
@@ -82,12 +105,7 @@ def test_bad_quantities_are_exit_2_naming_the_option(
 def test_plot_signs_and_legend_follow_the_dossier(spec_file: Path, tmp_path: Path) -> None:
     # the dossier's time history draws the ice torque as the load it is (negated) and the prime-mover
     # torque; the legend sits outside the data (issue: it covered the peak)
-    from shaftcheck.model import build_model
-    from shaftcheck.pipeline import simulate_point
-    from shaftcheck.spec import load_spec
-
-    spec = load_spec(spec_file)
-    tr = simulate_point(spec, build_model(spec), 1, 450.0, 0.0, None)
+    tr = point_450(spec_file)
     fig = tr.plot()
     ax = fig.axes[0]
     lines = {ln.get_label(): ln for ln in ax.get_lines()}
@@ -115,15 +133,11 @@ def test_plot_signs_and_legend_follow_the_dossier(spec_file: Path, tmp_path: Pat
 
 
 def test_json_gives_extrema_with_times_means_and_minimum_speeds(spec_file: Path) -> None:
-    from shaftcheck.model import build_model
     from shaftcheck.numbers import significant as sig
-    from shaftcheck.pipeline import simulate_point
-    from shaftcheck.spec import load_spec
 
     code, d = simulate(spec_file, "--speed", "450")
     assert code == 0, d
-    spec = load_spec(spec_file)
-    tr = simulate_point(spec, build_model(spec), 1, 450.0, 0.0, None)
+    tr = point_450(spec_file)
     peaks = d["peaks"]
     # --json writes every number with 12 significant digits (shaftcheck.numbers): the values of the
     # run, rounded so, are what it must print (rounding is monotone, so the envelope inequalities hold)
@@ -145,14 +159,9 @@ def test_json_gives_extrema_with_times_means_and_minimum_speeds(spec_file: Path)
 
 
 def test_json_gives_the_steady_state_envelope_before_the_ice(spec_file: Path) -> None:
-    from shaftcheck.model import build_model
-    from shaftcheck.pipeline import simulate_point
-    from shaftcheck.spec import load_spec
-
     code, d = simulate(spec_file, "--speed", "450")
     assert code == 0, d
-    spec = load_spec(spec_file)
-    tr = simulate_point(spec, build_model(spec), 1, 450.0, 0.0, None)
+    tr = point_450(spec_file)
     steady = d["peaks"]["steady_state"]
     scale = max(abs(s["max"]) for s in steady.values())
     for i, name in enumerate(tr.spring_names):
