@@ -13,10 +13,10 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-from importlib import metadata
 from pathlib import Path
 
 import pytest
+from installed import editable_install
 
 REPO = Path(__file__).resolve().parent.parent
 FOLDERS = ("rules", "templates", "examples")
@@ -28,14 +28,6 @@ from shaftcheck.report.render import TEMPLATE, environment
 environment().get_template(TEMPLATE)  # the dossier template compiles from where it was found
 print(json.dumps({"package": shaftcheck.__file__, **{n: str(data_dir(n)) for n in FOLDERS}}))
 """.replace("FOLDERS", repr(FOLDERS))
-
-
-def _editable() -> bool:
-    try:
-        direct = metadata.distribution("shaftcheck").read_text("direct_url.json")
-    except metadata.PackageNotFoundError:
-        pytest.skip("shaftcheck is not installed (run from a bare checkout)")
-    return bool(direct and json.loads(direct).get("dir_info", {}).get("editable"))
 
 
 def _files(root: Path) -> list[str]:
@@ -63,7 +55,7 @@ def test_installed_package_ships_every_data_file(installed):
 
 def test_a_wheel_install_reads_its_own_data(installed):
     package = Path(installed["package"]).parent
-    if _editable():
+    if editable_install():
         assert package == REPO / "shaftcheck"
         pytest.skip("editable install: the data is the checkout's (a wheel install is checked in .ci/run)")
     assert REPO not in package.parents and package != REPO / "shaftcheck"

@@ -11,10 +11,10 @@ import json
 import os
 import subprocess
 import sys
-from importlib import metadata
 from pathlib import Path
 
 import pytest
+from installed import editable_install
 
 from shaftcheck.solver import kernel_stamp, seed_from_bundled
 
@@ -58,11 +58,7 @@ def test_seeding_copies_data_before_indexes_keeps_what_the_cache_has_and_runs_on
 
 
 def _wheel_install() -> None:
-    try:
-        direct = metadata.distribution("shaftcheck").read_text("direct_url.json")
-    except metadata.PackageNotFoundError:
-        pytest.skip("shaftcheck is not installed (run from a bare checkout)")
-    if direct and json.loads(direct).get("dir_info", {}).get("editable"):
+    if editable_install():
         pytest.skip("editable install: kernels compile on first use (a wheel install is checked in .ci/run)")
 
 

@@ -30,6 +30,7 @@ Importing this package configures numba once, before any kernel is compiled (doc
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 import sys
@@ -95,13 +96,17 @@ def bundled_kernels(stamp: str) -> Path | None:
     return None
 
 
+# written into a per-user kernel directory once it has been seeded from the bundled kernels
+SEED_MARKER = ".seeded"
+
+
 def seed_from_bundled(root: Path, src: Path | None) -> int:
     """Copy the bundled kernels ``src`` of this solver version into the per-user cache ``root`` once
     (the installed package is only read); returns the number of files copied. Files the cache has
     are kept; each file is written under a temporary name and renamed, data files before the
     indexes that name them, so that a process reading the cache meanwhile finds whole files or
     none (and then compiles)."""
-    marker = root / ".seeded"
+    marker = root / SEED_MARKER
     if src is None or marker.exists():
         return 0
     import shutil
@@ -129,8 +134,10 @@ def seed_from_bundled(root: Path, src: Path | None) -> int:
 KERNEL_MODULES = ("lanemath", "linalg", "march", "newton", "records", "residual")
 
 
+@functools.cache
 def kernel_stamp() -> str:
-    """The solver version of the compiled kernels: a hash of the content of KERNEL_MODULES."""
+    """The solver version of the compiled kernels: a hash of the content of KERNEL_MODULES (computed
+    once per process: the import and the compile notice both ask)."""
     solver_dir = Path(__file__).resolve().parent
     digest = hashlib.sha256()
     for name in sorted(KERNEL_MODULES):
@@ -179,7 +186,8 @@ def _install_cache_locator() -> None:
     except OSError:
         return  # not writable: numba's own locators apply
     _prune_old_kernels(root)
-    seed_from_bundled(root, bundled_kernels(stamp))
+    if not (root / SEED_MARKER).exists():  # seeded once: no search of sys.path at every import
+        seed_from_bundled(root, bundled_kernels(stamp))
 
     class ContentCacheLocator(caching._CacheLocator):
         """Cache files of a shaftcheck kernel module in ``root/<solver hash>/<module>``."""
