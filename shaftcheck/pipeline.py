@@ -267,6 +267,8 @@ def make_plan(spec: Spec, line: ShaftLine, quick: bool = False) -> ScanPlan:
         "max_newton": 25,
         "max_coupling": 50,
         "settle_revolutions": a.settle_revolutions,
+        "steady_tol": a.steady_tol,
+        "settle_max_revolutions": a.settle_max_revolutions,
         "tail_revolutions": a.tail_revolutions,
         "min_prop_speed": 0.0,
     }

@@ -54,6 +54,9 @@ def rerun() -> dict[str, dict]:
         for key in ("tol_q", "tol_r", "extrema"):
             plan.settings.pop(key, None)
         plan.settings["extrema"] = "steps"
+        # the first kernel's steady state: settle_revolutions, then two revolutions, no periodicity
+        # test (the test that settles on until periodic is checked in tests/test_scan.py)
+        plan.settings["steady_tol"] = None
         plan.mirror_phases = False
         spec = load_spec(examples_dir() / f"{name}.yaml")
         line = build_model(spec)
@@ -119,6 +122,7 @@ def test_one_ulp_of_input_moves_the_envelopes_by_1e_8():
     plan.settings.pop("tol_q", None)
     plan.settings.pop("tol_r", None)
     plan.settings["extrema"] = "steps"
+    plan.settings["steady_tol"] = None  # the fixture's steady-state rule, as in rerun()
     plan.mirror_phases = False
     line = build_model(load_spec(examples_dir() / "polar_tug.yaml"))
     inputs = scan_inputs(line, plan)

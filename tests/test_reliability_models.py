@@ -270,6 +270,9 @@ def test_near_rigid_coupling_is_warned_and_equals_the_merged_model() -> None:
     line = build_model(spec)
     plan = small_plan(make_plan(spec, line), phases=(0.0, 90.0, 180.0, 270.0))
     assert plan.f_max == pytest.approx(500.0)  # the stiff mode (about 4 MHz) is not resolved
+    # the same settling for both models (the unresolved mode's jitter, which the trapezoidal rule keeps,
+    # would make the periodicity test settle the stiff model longer): the comparison is of the models
+    plan.settings["steady_tol"] = None
     stiff_scan = run_scan(line, plan, executor="serial")
     # reference: the coupling removed and its end inertias merged (40 + 1.2 kg*m^2), same plan
     merged = edit(
@@ -333,6 +336,9 @@ def test_zero_damping_everywhere_is_warned_and_conserves_energy() -> None:
     assert line.global_damping is None and all(j.c_beta == 0.0 for j in line.joints)
     result, _ = scan(undamped)
     assert result.ok.all() and np.isfinite(result.spring_max).all()
+    # nothing damps the start-up transient: the steady state is used, its periodicity reported (and
+    # warned of in the verdict) above the tolerance
+    assert (result.periodicity > result.plan.settings["steady_tol"]).all()
     residual, tr = energy_residual(undamped)
     assert np.all(tr.dissipated == 0.0)  # nothing in the model dissipates
     assert residual < 1e-5  # measured 8.3e-7 (the propeller law is a load: its work is in W_in)

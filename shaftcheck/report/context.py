@@ -1518,8 +1518,15 @@ class DossierBuilder:
             ],
             [
                 "steady state",
-                f"{num(settings.get('settle_revolutions'))} revolutions before the ice; decay tail of "
-                f"{num(settings.get('tail_revolutions'))} revolution(s) after it",
+                f"{num(settings.get('settle_revolutions'))} revolutions, then one revolution at a time "
+                + (
+                    f"until periodic to {sci(settings.get('steady_tol'))} (at most "
+                    f"{num(settings.get('settle_max_revolutions'))} revolutions)"
+                    if settings.get("steady_tol") is not None
+                    else "twice (no periodicity test)"
+                )
+                + " before the ice; decay tail of "
+                + f"{num(settings.get('tail_revolutions'))} revolution(s) after it",
             ],
         ]
         run = _g(self.scan, "run", default={}) or {}
@@ -1536,7 +1543,8 @@ class DossierBuilder:
             rows += [
                 [
                     "periodicity before the ice",
-                    "largest relative change over the last steady revolution: "
+                    "largest estimated distance from the periodic orbit when the ice starts (spring "
+                    "torques, inclinations, speeds, prime-mover torque; each on its own scale): "
                     f"{sci(conv.get('periodicity_max'))}",
                 ],
                 ["Newton iterations", f"{num(conv.get('newton_per_step_mean'), 3)} per step on average"],

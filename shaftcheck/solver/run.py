@@ -37,7 +37,7 @@ from shaftcheck.solver.system import (
 STATIC_MAX_ITER = 50
 
 # bump when results of an unchanged input may change (cache key)
-SOLVER_VERSION = "2"
+SOLVER_VERSION = "3"
 
 # lanes advanced in lockstep per batch: a multiple of 16 (the vector loops run 4 doubles x 4 unrolled).
 # The per-step work that is not per lane (index tables, loop set-up) is shared by the batch: on the
@@ -65,7 +65,17 @@ class SolverSettings:
     torque_scale: float = 1e4  # N*m
     max_newton: int = 25
     max_coupling: int = 50
-    settle_revolutions: float = 20.0
+    settle_revolutions: float = 20.0  # propeller revolutions before the periodicity test
+    # the periodic steady state is reached when its estimated distance from the periodic orbit (every
+    # spring torque, inclination, inclination rate, coordinate speed and controller state, each on its
+    # own scale: steady_state) is at most steady_tol, tested once per revolution of the phase-reference
+    # body after the settling revolutions, for at most settle_max_revolutions propeller revolutions in
+    # all; None: no test, the state after settle_revolutions is taken (the first kernel's rule)
+    steady_tol: float | None = 1e-5
+    settle_max_revolutions: float = 400.0
+    # a steady state whose transient stops decaying (or outlasts settle_max_revolutions) is used when
+    # its distance from the orbit is at most this (with a notice), else it is an error
+    steady_fail_tol: float = 1e-3
     tail_revolutions: float = 1.0
     min_prop_speed: float = 0.0  # rad/s; at or below it the propeller counts as stalled
     extrema: str = "hermite"  # or 'steps'
@@ -137,10 +147,15 @@ class SteadyState:
     phases: np.ndarray  # requested phases in [0, 2 pi) [rad]
     vib_max: np.ndarray  # spring torque max over the last revolution before the ice [N*m]
     vib_min: np.ndarray
-    periodicity: float  # max spring-torque change between the last two revolutions / torque scale
+    # estimated distance from the periodic orbit when the snapshots were taken, the largest over the
+    # components of orbit_change (dimensionless; steady_state); with steady_tol None the change over
+    # the last revolution
+    periodicity: float
     steps: int
     newton_iterations: int  # residual evaluations
     coupling_iterations: int  # the most iterations in one step
+    settle_revolutions: float = 0.0  # propeller revolutions run before the snapshots
+    periodicity_component: str = ""  # what the largest change was measured on (orbit_change)
 
 
 @dataclass
@@ -377,6 +392,126 @@ def _loaded(sysa: SystemArrays, op: OperatingPoint) -> SystemArrays:
     return sysa.with_loads(w_ref=op.motor_speed, t_ff=op.feedforward_torque, q0=op.q0, w0=op.w0)
 
 
+# the components of the steady-state periodicity test (orbit_change), in the order of their scales
+ORBIT_COMPONENTS = (
+    "spring torque",
+    "inclination",
+    "inclination rate",
+    "coordinate speed",
+    "prime-mover torque",
+)
+# a change per revolution this far below the tolerance ends the test whatever its trend (round-off)
+ORBIT_FLOOR = 1e-3
+# the transient no longer decays when its change per revolution has not fallen below this fraction of
+# its smallest value within this many revolutions
+ORBIT_STAGNANT_REVS = 8
+ORBIT_STAGNANT_RATIO = 0.9
+# ... and it grows when its largest change has become this many times that of the revolutions before
+ORBIT_GROWTH = 10.0
+
+
+@dataclass(frozen=True)
+class OrbitScales:
+    """What one unit of each component of the periodicity test is (orbit_change).
+
+    ``torque`` [N*m] for the spring torques; per coordinate, ``angle`` [rad] for the inclinations (0:
+    not tested, a torsional angle, whose change the spring torques show) and ``speed`` [rad/s] for the
+    speeds."""
+
+    torque: float
+    angle: np.ndarray
+    speed: np.ndarray
+    is_beta: np.ndarray
+
+
+def _orbit_scales(
+    sysa: SystemArrays, op: OperatingPoint, settings: SolverSettings, w_ref: float, q: np.ndarray
+) -> OrbitScales:
+    """The scales of the periodicity test: torques on ``settings.torque_scale``; an inclination on
+    itself (at least 1 mrad) and its rate on that times the reference speed; a coordinate speed on its
+    mean speed (at least 1e-3 of the reference speed); the prime-mover torque on the torque scale."""
+    is_beta = np.asarray(sysa.beta_mask, dtype=bool)
+    angle = np.where(is_beta, np.maximum(np.abs(q), 1e-3), 0.0)
+    speed = np.where(is_beta, angle * w_ref, np.maximum(np.abs(op.coordinate_speeds), 1e-3 * w_ref))
+    return OrbitScales(float(settings.torque_scale), angle, speed, is_beta)
+
+
+def orbit_change(
+    env_a: tuple[np.ndarray, np.ndarray],
+    env_b: tuple[np.ndarray, np.ndarray],
+    state_a: np.ndarray,
+    state_b: np.ndarray,
+    scales: OrbitScales,
+) -> tuple[float, str]:
+    """How much the running state changed over one revolution of the phase-reference body, on the
+    orbit's own scales (dimensionless), and the component of ORBIT_COMPONENTS that changed most.
+
+    ``env_*`` are the (max, min) spring torques of two successive revolutions [N*m]; ``state_*`` the
+    coordinates, their speeds and the prime-mover torque (q [n], v [n], T [N*m]) where the reference
+    angle is a whole number of turns. On the periodic orbit every spring torque envelope, inclination,
+    inclination rate, coordinate speed and the prime-mover torque repeat; the torsional angles advance
+    by whole turns of their gear ratio and are tested through the spring torques they load. The
+    speed controller's integral is tested through the torque it commands: at the torque limit it is
+    held or winds up while the torque repeats."""
+    n = scales.angle.size
+    parts = [
+        max(
+            float(np.max(np.abs(env_b[0] - env_a[0]), initial=0.0)),
+            float(np.max(np.abs(env_b[1] - env_a[1]), initial=0.0)),
+        )
+        / scales.torque
+    ]
+    dq = np.abs(state_b[:n] - state_a[:n])
+    dv = np.abs(state_b[n : 2 * n] - state_a[n : 2 * n]) / scales.speed
+    b = scales.is_beta
+    parts.append(float(np.max(dq[b] / scales.angle[b], initial=0.0)))
+    parts.append(float(np.max(dv[b], initial=0.0)))
+    parts.append(float(np.max(dv[~b], initial=0.0)))
+    parts.append(float(abs(state_b[2 * n] - state_a[2 * n]) / scales.torque))
+    k = int(np.argmax(parts))
+    return parts[k], ORBIT_COMPONENTS[k]
+
+
+def _stagnant(changes: list[tuple[float, str]]) -> bool:
+    """True when the change per revolution has not fallen below ORBIT_STAGNANT_RATIO of its smallest
+    value so far within the last ORBIT_STAGNANT_REVS revolutions (a transient that no longer decays:
+    an undamped or unresolved mode, which the average-acceleration rule does not damp)."""
+    k = ORBIT_STAGNANT_REVS
+    if len(changes) <= k:
+        return False
+    best_before = min(c for c, _ in changes[:-k])
+    return min(c for c, _ in changes[-k:]) > ORBIT_STAGNANT_RATIO * best_before
+
+
+def _growing(changes: list[tuple[float, str]]) -> bool:
+    """True when the largest change per revolution of the last ORBIT_STAGNANT_REVS revolutions is
+    ORBIT_GROWTH times the largest of the revolutions before them (an unstable mode; a stationary jitter,
+    e.g. of a mode the time step does not resolve, sampled once per revolution, is not growth)."""
+    k = ORBIT_STAGNANT_REVS
+    if len(changes) < 2 * k:
+        return False
+    before = max(c for c, _ in changes[-2 * k : -k])
+    return max(c for c, _ in changes[-k:]) > ORBIT_GROWTH * before
+
+
+def _orbit_distance(changes: list[tuple[float, str]], tol: float) -> tuple[float, str, bool]:
+    """Estimated distance from the periodic orbit after the latest revolution and whether it is at
+    most ``tol``: a transient that decays by the ratio r per revolution is c r / (1 - r) away after a
+    change c, with r the ratio of the last two changes. The change itself must be within ``tol`` too
+    (a ratio of two changes can mislead where modes beat); a change below ORBIT_FLOOR tol ends the test
+    whatever the ratio (round-off)."""
+    c, what = changes[-1]
+    if c <= ORBIT_FLOOR * tol:
+        return c, what, True
+    if len(changes) < 2 or changes[-2][0] <= 0.0:
+        return math.inf, what, False
+    r = c / changes[-2][0]
+    if r >= 1.0:
+        return math.inf, what, False
+    distance = c * r / (1.0 - r)
+    return distance, what, (distance <= tol and c <= tol)
+
+
 def steady_state(
     sysa: SystemArrays,
     op: OperatingPoint,
@@ -436,16 +571,66 @@ def steady_state(
     th_ref = float(L.body[rc.TH, rb, 0] + L.body[rc.DTH, rb, 0])
     start = math.floor(th_ref / (2 * math.pi)) + 1
     n_rev = math.ceil(2 * math.pi / (w_ref_body * dt) * 1.5) + 10
-    envs = []
-    for rev in range(2):
+    # one revolution of the reference body at a time, each ending exactly where its angle is a whole
+    # number of turns: the state there and the spring-torque envelope of the revolution
+    scales = _orbit_scales(sysa, op, settings, w_ref_body, L.coord[rc.Q, :, 0])
+    # at least two revolutions (one change); the limit counts propeller revolutions, the test
+    # revolutions of the reference body (w_ref / w_prop of them per propeller revolution)
+    extra = settings.settle_max_revolutions - settings.settle_revolutions
+    max_revs = max(2, math.ceil(extra * w_ref_body / w_prop))
+    envs: list[tuple[np.ndarray, np.ndarray]] = []
+    states: list[np.ndarray] = []
+    changes: list[tuple[float, str]] = []
+    distance, what = 0.0, ""
+    rev = 0
+    while True:
         target = np.array([(start + rev + 1) * 2 * math.pi])
-        E, _, t_now = run(3 * n_rev, target, True)
+        E, snaps, t_now = run(3 * n_rev, target, True)
         envs.append((E.spring[rc.S_MAX, :, 0].copy(), E.spring[rc.S_MIN, :, 0].copy()))
-    change = max(
-        float(np.max(np.abs(envs[1][0] - envs[0][0]), initial=0.0)),
-        float(np.max(np.abs(envs[1][1] - envs[0][1]), initial=0.0)),
-    )
-    base = (start + 2) * 2 * math.pi
+        # the march stopped on the crossing: the lanes hold the accepted state there
+        states.append(np.concatenate([snaps.q[0], snaps.v[0], L.lane[rc.MOTOR_T, :1]]))
+        rev += 1
+        if rev < 2:
+            continue
+        changes.append(orbit_change(envs[-2], envs[-1], states[-2], states[-1], scales))
+        if settings.steady_tol is None:
+            distance, what = changes[-1]
+            break
+        distance, what, done = _orbit_distance(changes, float(settings.steady_tol))
+        if done:
+            break
+        if not (_stagnant(changes) or rev >= max_revs):
+            continue
+        # no longer decaying, or out of revolutions: a small remaining change is reported with the
+        # state (periodicity above steady_tol, a notice in the verdict); a large one is an error
+        # (a transient that no longer decays is as far from the orbit as it changes per revolution;
+        # one still decaying, by its extrapolated rest)
+        last = changes[-1][0]
+        stagnant = _stagnant(changes)
+        growing = stagnant and _growing(changes)
+        distance = max(last, distance) if not stagnant and math.isfinite(distance) else last
+        if (stagnant and not growing) or distance <= settings.steady_fail_tol:
+            # a transient that neither decays nor grows (a mode without damping, or one the time step
+            # does not resolve, which the average-acceleration rule keeps undamped): its size per
+            # revolution is the state's periodicity, which the verdict reports above steady_tol
+            break
+        trend = "grows" if growing else "is still decaying"
+        raise ConvergenceError(
+            f"the periodic steady state was not reached: after "
+            f"{settings.settle_revolutions + rev * w_prop / w_ref_body:.0f} propeller revolutions the "
+            f"{what} still changes by {last:.2g} per revolution and {trend} (estimated distance from the "
+            f"periodic orbit {distance:.2g}; tolerance {settings.steady_tol:.2g}, accepted with a notice up "
+            f"to {settings.steady_fail_tol:.2g})"
+            + (
+                ": an unstable mode (parametric resonance of a joint?); check the damping and the "
+                "Campbell diagram"
+                if growing
+                else ": a lightly damped mode; raise analysis.settle_max_revolutions or add damping"
+            ),
+            where,
+        )
+    change = distance
+    base = (start + rev) * 2 * math.pi
     phases = np.mod(np.asarray(phases, dtype=float), 2 * math.pi)
     order = np.argsort(phases, kind="stable")
     targets = base + phases[order]
@@ -466,12 +651,14 @@ def steady_state(
         snap_t=np.ascontiguousarray(snaps.t[inv]),
         snap_phase=np.ascontiguousarray(snaps.phase[inv]),
         phases=phases,
-        vib_max=envs[1][0],
-        vib_min=envs[1][1],
-        periodicity=change / settings.torque_scale,
+        vib_max=envs[-1][0],
+        vib_min=envs[-1][1],
+        periodicity=change,
         steps=steps,
         newton_iterations=newton,
         coupling_iterations=sweeps,
+        settle_revolutions=settings.settle_revolutions + rev * w_prop / w_ref_body,
+        periodicity_component=what,
     )
 
 

@@ -831,7 +831,23 @@ class Analysis(StrictModel):
         "decoupling algorithm at about a third of the cost per step) or staggered (decoupling)",
     )
     settle_revolutions: Number = Field(
-        default=20.0, ge=1, le=10000, description="revolutions to steady state"
+        default=20.0,
+        ge=1,
+        le=10000,
+        description="propeller revolutions run before the steady state is tested for periodicity",
+    )
+    steady_tol: Number = Field(
+        default=1e-5,
+        gt=0,
+        le=1e-2,
+        description="periodic steady state: largest estimated distance from the periodic orbit (spring "
+        "torques on the torque scale, inclinations on themselves, speeds on the mean speed)",
+    )
+    settle_max_revolutions: Number = Field(
+        default=400.0,
+        ge=1,
+        le=100000,
+        description="propeller revolutions after which a steady state that is not yet periodic is an error",
     )
     tail_revolutions: Number = Field(
         default=1.0, ge=0, le=10000, description="decay tail after the ice [rev]"

@@ -423,6 +423,39 @@ def shortcut_summary(
 # evaluate
 
 
+def _periodicity_notices(scan: ScanResult) -> list[dict[str, Any]]:
+    """A warning when the steady state before the ice was not periodic to the plan's tolerance at some
+    grid points (a transient that neither decays nor grows: a mode without damping, or one the time
+    step does not resolve): its size is carried into those points' envelopes."""
+    tol = scan.plan.settings.get("steady_tol", None)
+    if tol is None:
+        return []
+    per = np.where(scan.ok, scan.periodicity, 0.0)
+    bad = np.argwhere(per > float(tol))
+    if bad.size == 0:
+        return []
+    points = [
+        {
+            "case": scan.plan.cases[int(c)].case,
+            "speed_rpm": scan.plan.speeds[int(s)].rpm,
+            "beta0_deg": math.degrees(scan.plan.betas[int(b)]),
+            "periodicity": float(per[c, s, b]),
+        }
+        for c, s, b in bad
+    ]
+    worst = max(points, key=lambda p: p["periodicity"])
+    msg = (
+        f"STEADY STATE NOT PERIODIC at {len(points)} of {int(scan.ok.sum())} grid point(s): the state before "
+        f"the ice still changes from one revolution to the next by up to {worst['periodicity']:.2g} (case "
+        f"{worst['case']}, {worst['speed_rpm']:.4g} rpm, beta0 {worst['beta0_deg']:.3g} deg; tolerance "
+        f"{float(tol):.2g}, on the torque scale for torques, relative for inclinations and speeds). A mode "
+        "without damping, or one above the time step's resolution, keeps its start-up transient, which is "
+        "then part of these points' envelopes: give the line its damping, or merge the end inertias of a "
+        "practically rigid spring into one."
+    )
+    return [notice("steady state", "warning", msg, None, points=points)]
+
+
 def _stall_notices(scan: ScanResult, rules: RuleSet) -> list[dict[str, Any]]:
     ok = scan.ok[..., None] & scan.stalled
     n = int(ok.sum())
@@ -581,6 +614,7 @@ def evaluate(
         if not n.startswith("quick scan"):
             notices.append(notice("plan", "info", n))
     notices += _stall_notices(scan, rules)
+    notices += _periodicity_notices(scan)
     if campbells is None:
         campbells = default_campbells(spec, line, plan)
 
