@@ -141,9 +141,16 @@ def check_step_count(
 def speed_grid(
     spec: Spec, line: ShaftLine, quick: bool = False
 ) -> tuple[list[tuple[float, str, str]], list[str]]:
-    """(rpm, kind, label) of every propeller speed of the scan, and notes on how they were chosen."""
+    """(rpm, kind, label) of every propeller speed of the scan, and notes on how they were chosen.
+
+    The spec's range, MCR, the MCR bollard speed (FP propellers) and, refined just below, at and just
+    above each (REFINE_OFFSETS), the resonances the rules name: every blade-order crossing and every
+    crossing of the first engine harmonic (the lowest order of ``prime_mover.harmonics``) inside the
+    scanned range, from the Campbell diagram at each scanned inclination (FSICR 2017 605.6(4) and UR I3
+    Rev.2 305.6(3): "just above all resonance speeds (1st engine and 1st blade harmonic)"; the natural
+    frequencies move with the inclination). Near-coincident speeds are merged."""
     from shaftcheck.model.assemble import operating_speed_range, reference_to_propeller_speed
-    from shaftcheck.model.campbell import campbell
+    from shaftcheck.model.campbell import campbell, default_orders
 
     notes: list[str] = []
     lo, hi = operating_speed_range(spec, line)
@@ -161,17 +168,29 @@ def speed_grid(
         pts.append((wb / RPM, "bollard", "MCR bollard"))
     elif spec.propeller.pitch == "fixed":
         notes.append("fixed-pitch propeller without a bollard speed: the bollard condition is not scanned")
-    # Campbell crossings of the blade orders inside the scanned range, refined (just below/at/above)
-    cb = campbell(line, (0.5 * start, 1.25 * max(stop, mcr)), operating_range=(lo, hi))
+    orders = default_orders(line)
+    engine = [o.order for o in orders if o.source == "prime_mover"]
+    first_engine = min(engine) if engine else None
+    betas, joint_betas = _betas(spec, line)
+    inclinations: list[float | list[float] | None] = (
+        list(joint_betas or betas) if line.joints else [None]  # type: ignore[arg-type]
+    )
     above_mcr = False
-    for c in cb.crossings:
-        if c.source != "blade":
-            continue
-        if start <= c.speed <= max(stop, mcr):
-            for r in refined_speeds(c.rpm, start / RPM, max(stop, mcr) / RPM, quick):
-                pts.append((r, "resonance", f"{c.order_label} x mode {c.mode_name} ({c.rpm:.1f} rpm)"))
-        if mcr < c.speed <= 1.05 * mcr or (c.multiple == 1 and mcr < c.speed <= 1.2 * mcr):
-            above_mcr = True
+    for beta in inclinations:
+        cb = campbell(
+            line, (0.5 * start, 1.25 * max(stop, mcr)), orders=orders, beta=beta, operating_range=(lo, hi)
+        )
+        for c in cb.crossings:
+            blade = c.source == "blade"
+            engine_first = c.source == "prime_mover" and first_engine is not None
+            engine_first = engine_first and abs(c.order - first_engine) <= 1e-12 * first_engine
+            if not (blade or engine_first):
+                continue
+            if start <= c.speed <= max(stop, mcr):
+                for r in refined_speeds(c.rpm, start / RPM, max(stop, mcr) / RPM, quick):
+                    pts.append((r, "resonance", f"{c.order_label} x mode {c.mode_name} ({c.rpm:.1f} rpm)"))
+            if blade and (mcr < c.speed <= 1.05 * mcr or (c.multiple == 1 and mcr < c.speed <= 1.2 * mcr)):
+                above_mcr = True
     if above_mcr and stop < 1.05 * mcr:
         pts.append((1.05 * mcr / RPM, "105%", "105 % MCR"))
         notes.append(

@@ -117,3 +117,33 @@ def test_a_range_up_to_105_percent_of_mcr_has_that_speed_marked():
     marked = [(r, lab) for r, k, lab in grid if k == "105%"]
     assert len(marked) == 1 and marked[0][0] == pytest.approx(1.05 * 750.0, rel=1e-12)
     assert marked[0][1] == "105 % MCR" and grid[-1][1] == "105%"
+
+
+def test_the_first_engine_harmonic_resonance_is_refined_like_a_blade_order_one():
+    """FSICR 2017 605.6(4): "just above all resonance speeds (1st engine and 1st blade harmonic)". The
+    geared diesel's first engine harmonic (order 4 of the engine, 4 x 3.7 = 14.8 per propeller turn)
+    crosses its second mode at 60 f2 / 14.8 rpm of the propeller (f2 from the modal analysis; the
+    example's own hand value 23.55 Hz gives 95.5 rpm), below the example's range. Scanned from 90 rpm,
+    that crossing gets the refined speeds (on it, 1, 2, 4 % above and below); the 8th order's crossings
+    lie outside the range either way."""
+    from shaftcheck.model.modes import modal_analysis
+    from shaftcheck.pipeline import speed_grid
+    from shaftcheck.scan.plan import REFINE_OFFSETS
+
+    text = (examples_dir() / "baltic_diesel_geared.yaml").read_text(encoding="utf-8")
+    old = "speeds: {from: 108 rpm, to: 105 %, step: 3 rpm}"
+    assert old in text
+    spec = load_spec_text(text.replace(old, "speeds: {from: 90 rpm, to: 105 %, step: 3 rpm}"), "v.yaml")
+    line = build_model(spec)
+    grid, _ = speed_grid(spec, line)
+    modal = modal_analysis(line)
+    f2 = float(modal.natural_frequencies_hz[modal.names.index("2")])
+    assert f2 == pytest.approx(23.55, rel=2e-3)
+    crossing = 60.0 * f2 / (4 * 3.7)
+    engine = [(r, lab) for r, k, lab in grid if k == "resonance" and "4x prime mover" in lab]
+    assert sorted(r for r, _ in engine) == pytest.approx(
+        [crossing * (1 + o) for o in REFINE_OFFSETS], rel=1e-3
+    )
+    # the example's own range has no engine-order resonance: nothing refined there
+    grid0, _ = speed_grid(load_spec(examples_dir() / "baltic_diesel_geared.yaml"), line)
+    assert not [lab for _, k, lab in grid0 if k == "resonance" and "prime mover" in lab]
