@@ -694,7 +694,9 @@ def build_model(spec: Spec) -> ShaftLine:
     factors = body_speed_factors(line0)
     r = np.array([factors[b] for b in line0.independent_bodies])
     J_total = float(r @ Mt @ r)
-    if pm.control.kp is not None and pm.control.ki is not None:
+    if pm.control.mode != "speed":  # no speed loop: no gains, and no note about them
+        kp, ki = float(pm.control.kp or 0.0), float(pm.control.ki or 0.0)
+    elif pm.control.kp is not None and pm.control.ki is not None:
         kp, ki = pm.control.kp, pm.control.ki
     else:
         kp_d, ki_d = speed_loop_gains(J_total)

@@ -48,6 +48,11 @@ _RIGID_TOL = 1e-9  # the rigid-body omega^2 must be below this fraction of the l
 # helpers on the line topology
 
 
+# boundary conditions of the modal analysis (ModalResult.boundary)
+FREE = "free"
+HELD = "prime mover held at its speed"
+
+
 def coordinate_names(line: ShaftLine) -> list[str]:
     """Names of the generalized coordinates: independent bodies, then 'beta <joint>'."""
     return [line.bodies[b].name for b in line.independent_bodies] + [
@@ -336,6 +341,9 @@ class ModalResult:
     tilt_amplitudes: np.ndarray  # (dynamic joints, modes), beta of each dynamic joint, same scale
     beta: list[float] = field(default_factory=list)  # rad, per joint
     speed: float = 0.0  # propeller speed of the linearisation, rad/s
+    # FREE: the line as it floats (one rigid-body mode); HELD: the prime-mover coordinate held at its
+    # speed (a fixed-speed drive, which the solver integrates with that coordinate prescribed)
+    boundary: str = "free"
 
     @property
     def names(self) -> list[str]:
@@ -366,6 +374,7 @@ class ModalResult:
             "tilt_amplitudes": np.asarray(self.tilt_amplitudes, dtype=float).tolist(),
             "beta": [float(b) for b in self.beta],
             "speed": float(self.speed),
+            "boundary": self.boundary,
         }
 
     @classmethod
@@ -392,6 +401,7 @@ class ModalResult:
             tilt_amplitudes=np.asarray(d["tilt_amplitudes"], dtype=float).reshape(-1, n_modes),
             beta=[float(b) for b in d.get("beta", [])],
             speed=float(d.get("speed", 0.0)),
+            boundary=str(d.get("boundary", FREE)),
         )
 
     def table(self) -> list[dict[str, Any]]:
@@ -552,8 +562,18 @@ def damped_modes(
     return wd, zeta
 
 
+def boundary_of(line: ShaftLine) -> str:
+    """The boundary condition the solver integrates the line with: HELD for a fixed-speed prime mover
+    (its coordinate is prescribed, docs/theory.md), else FREE (a speed loop's governor acts through
+    the prime-mover torque, not as a stiffness)."""
+    return HELD if line.prime_mover.control == "fixed_speed" else FREE
+
+
 def modal_analysis(
-    line: ShaftLine, beta: float | Sequence[float] | None = None, speed: float | None = None
+    line: ShaftLine,
+    beta: float | Sequence[float] | None = None,
+    speed: float | None = None,
+    boundary: str | None = None,
 ) -> ModalResult:
     """Natural frequencies, damping and mode shapes of the linearised line.
 
@@ -562,12 +582,16 @@ def modal_analysis(
     line : the model
     beta : joint inclination(s) [rad] (see :func:`linear_matrices`)
     speed : propeller speed [rad/s] for the propeller damping; None = rated propeller speed
+    boundary : FREE or HELD (the prime-mover coordinate held); None = :func:`boundary_of` the line, the
+        condition the transient solver integrates
 
     Returns
     -------
     ModalResult. Undamped natural frequencies from the generalized symmetric eigenproblem
-    K phi = omega^2 M phi. A shaft line is connected and free, so its lowest mode is the one rigid-body
-    rotation (reported as 0 Hz; checked to be numerically zero);
+    K phi = omega^2 M phi. A free shaft line is connected, so its lowest mode is the one rigid-body
+    rotation (reported as 0 Hz; checked to be numerically zero); with the prime mover held the
+    eigenproblem is that of the other coordinates (its row and column removed) and every mode is
+    elastic, the prime-mover coordinate not moving in any;
     damped frequencies and ratios from the state-space eigenvalues (:func:`damped_modes`).
 
     Raises
@@ -575,15 +599,23 @@ def modal_analysis(
     ModelError : a massless coordinate or a singular mass matrix (never a LinAlgError).
     """
     betas = joint_betas(line, beta)
+    boundary = boundary_of(line) if boundary is None else boundary
+    if boundary not in (FREE, HELD):
+        raise ValueError(f"unknown boundary condition {boundary!r} ({FREE!r} or {HELD!r})")
     M, C, K = linear_matrices(line, betas, speed)
     names = coordinate_names(line)
     check_mass_matrix(M, names)
     from scipy.linalg import eigh
 
-    w2, phi = eigh(K, M)
+    n = M.shape[0]
+    keep = np.arange(n)
+    if boundary == HELD:
+        keep = np.delete(keep, line.body_coordinate(line.prime_mover.body))
+    Mk, Ck, Kk = M[np.ix_(keep, keep)], C[np.ix_(keep, keep)], K[np.ix_(keep, keep)]
+    w2, phi_k = eigh(Kk, Mk)
     top = float(np.max(np.abs(w2))) if w2.size else 0.0
     rigid = np.zeros(w2.size, dtype=bool)
-    if line.n_torsional:
+    if line.n_torsional and boundary == FREE:
         rigid[0] = True
         if abs(w2[0]) > _RIGID_TOL * max(top, 1e-300) and w2.size > 1:
             raise ModelError(
@@ -592,11 +624,13 @@ def modal_analysis(
             )
     w2 = np.where(rigid, 0.0, w2)
     omega = np.sqrt(w2)
-    for m in range(phi.shape[1]):  # deterministic sign: largest component positive
-        k = int(np.argmax(np.abs(phi[:, m])))
-        if phi[k, m] < 0:
-            phi[:, m] = -phi[:, m]
-    wd, zeta = damped_modes(M, C, K, phi, rigid)
+    for m in range(phi_k.shape[1]):  # deterministic sign: largest component positive
+        k = int(np.argmax(np.abs(phi_k[:, m])))
+        if phi_k[k, m] < 0:
+            phi_k[:, m] = -phi_k[:, m]
+    wd, zeta = damped_modes(Mk, Ck, Kk, phi_k, rigid)
+    phi = np.zeros((n, phi_k.shape[1]))
+    phi[keep, :] = phi_k  # a held coordinate does not move in any mode
 
     betas_l = list(betas)
     kin = sampled_kinematics(line, betas)
@@ -667,4 +701,5 @@ def modal_analysis(
         tilt_amplitudes=tilts,
         beta=[float(b) for b in betas_l],
         speed=pspeed,
+        boundary=boundary,
     )

@@ -716,8 +716,15 @@ class DossierBuilder:
         pm = _g(self.model, "prime_mover", default={})
         pr = _g(self.model, "propeller", default={})
         control = str(pm.get("control", "–"))
+        fixed_speed = control == "fixed_speed"
         if control == "speed":
             control += f" (PI: kp = {num(pm.get('kp'))} N·m·s/rad, ki = {num(pm.get('ki'))} N·m/rad)"
+        elif fixed_speed:
+            control = (
+                "fixed speed: the prime-mover shaft is held at its speed whatever the load (its torque "
+                "is the reaction that holds it; no speed loop, no torque limit); natural frequencies, "
+                "Campbell diagram and resonance speeds are those of the line with that shaft held"
+            )
         rows = [
             [
                 "prime mover",
@@ -727,12 +734,15 @@ class DossierBuilder:
                 + (", direct drive" if pm.get("direct_drive") else ""),
             ],
             ["control", control],
-            [
-                "maximum torque curve",
-                "; ".join(f"{num(w * RPM)} rpm: {knm(t)} kN·m" for w, t in (pm.get("torque_curve") or []))
-                or "–",
-            ],
         ]
+        if not fixed_speed:  # a held shaft has no torque limit: the curve does not apply
+            rows.append(
+                [
+                    "maximum torque curve",
+                    "; ".join(f"{num(w * RPM)} rpm: {knm(t)} kN·m" for w, t in (pm.get("torque_curve") or []))
+                    or "–",
+                ]
+            )
         if pm.get("harmonics"):
             rows.append(
                 [
@@ -784,7 +794,7 @@ class DossierBuilder:
 
     # ---- modes ------------------------------------------------------------------------------------
     def modes_section(self) -> None:
-        from shaftcheck.model.modes import ModalResult
+        from shaftcheck.model.modes import FREE, ModalResult
 
         modes = _g(self.doc, "modes", default=[])
         if isinstance(modes, Mapping):
@@ -813,8 +823,13 @@ class DossierBuilder:
             rows.append(row)
         table = self.n.table(
             "Natural frequencies of the linearised line (joint-angle dependence averaged over a revolution) "
-            f"and modal damping ratios (propeller damping linearised at {num(first.speed * RPM)} rpm). The "
-            "rigid-body rotation (0 Hz) is not listed.",
+            f"and modal damping ratios (propeller damping linearised at {num(first.speed * RPM)} rpm). "
+            + (
+                "The rigid-body rotation (0 Hz) is not listed."
+                if first.boundary == FREE
+                else "The line with the fixed-speed prime mover's shaft held, as the transient solver "
+                "integrates it (no rigid-body mode)."
+            ),
             head,
             rows,
         )

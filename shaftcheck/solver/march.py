@@ -36,6 +36,7 @@ from shaftcheck.solver.records import (
     AL,
     AN,
     APREV,
+    B_COORD,
     B_MAX,
     B_MIN,
     B_PREV,
@@ -45,6 +46,7 @@ from shaftcheck.solver.records import (
     C_STATUS,
     C_STEPS,
     C_SWEEPS,
+    CONTROL_FIXED_SPEED,
     CONTROL_SPEED,
     DAL,
     DLAST,
@@ -334,6 +336,12 @@ def _accept(sy, cfg, L, En, W, h, t_new, include, first):
     pbody = sy.prop_body
     mbody = sy.motor_body
     held_z = sy.control != CONTROL_SPEED
+    # a fixed-speed drive applies whatever torque holds its coordinate at the prescribed speed: the
+    # residual of that coordinate, which the iteration does not drive to zero (residual.py: inertia,
+    # springs and dampers less the applied torques), at the latest evaluation (the increment applied
+    # after it is at the iteration's tolerance, i.e. below 1e-4 N*m on any realistic stiffness)
+    fixed_speed = sy.control == CONTROL_FIXED_SPEED
+    reaction = C[R, max(sy.body_i[mbody, B_COORD], 0)]
     hh = 0.5 * h
     w_ref = sy.w_ref
     omp, domp = B[OM, pbody], B[DOM, pbody]
@@ -344,7 +352,7 @@ def _accept(sy, cfg, L, En, W, h, t_new, include, first):
     for p in range(W):
         wp = omp[p] + domp[p]
         wm = omm[p] + domm[p]
-        Tm = Tm_[p] + dTm[p] * domm[p]
+        Tm = reaction[p] if fixed_speed else Tm_[p] + dTm[p] * domm[p]
         Tm_[p] = Tm
         if include:
             pwmin[p] = min(pwmin[p], wp)
