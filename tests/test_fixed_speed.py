@@ -81,3 +81,23 @@ def test_fixed_speed_drive_torque_is_the_reaction_and_the_energy_balance_closes(
     assert np.max(np.abs(r.motor_torque - shaft)) <= 1e-8 * np.max(np.abs(shaft))
     assert r.motor_torque.max() > 2.0 * line.propeller.torque_at_rated  # the ice torque reaches it
     assert r.energy_balance_error <= 1e-5  # measured 9e-7 (it was O(1) with the torque reported as 0)
+
+
+def test_a_speed_loop_line_is_analysed_free_and_the_held_frequencies_are_listed_where_they_differ():
+    """Two inertias with a speed loop: the modes are the free line's (the loop acts through the
+    torque); the held line's mode (closed form sqrt(k/J2), 36 % below sqrt(k (1/J1 + 1/J2)) here) is
+    listed beside it because it differs by more than 2 %; with J1 much larger than J2 the two agree
+    within 2 % and nothing is listed."""
+    from shaftcheck.verdict.results import held_line_comparison
+
+    line = chain_line([J1, J2], [K], control="speed", speed=10.0)
+    free = modal_analysis(line)
+    assert free.boundary == FREE and free.names == ["rigid", "1"]
+    (d,) = held_line_comparison(line, free)
+    held = math.sqrt(K / J2) / (2 * math.pi)
+    assert d["mode"] == "1" and d["held_hz"] == pytest.approx(held, rel=1e-12)
+    assert d["change"] == pytest.approx(held / free.natural_frequencies_hz[1] - 1.0, rel=1e-12)
+    heavy = chain_line([100.0 * J2, J2], [K], control="speed", speed=10.0)
+    assert held_line_comparison(heavy, modal_analysis(heavy)) == []  # sqrt(1 + 1/100): 0.5 %
+    fixed = chain_line([J1, J2], [K], control="fixed_speed", speed=10.0)
+    assert held_line_comparison(fixed, modal_analysis(fixed)) == []  # already the held line

@@ -833,6 +833,19 @@ class DossierBuilder:
             head,
             rows,
         )
+        held = modes[0].get("held_line_differences") or []
+        if held:
+            table.notes.append(
+                "The speed loop acts through the prime-mover torque, so the line is analysed free (as "
+                "the transient solver integrates it). With the prime-mover shaft held instead (a drive "
+                "much stiffer than its speed loop) these modes would differ by more than 2 %: "
+                + "; ".join(
+                    f"mode {d['mode']} {num(d['held_hz'])} Hz against {num(d['free_hz'])} Hz "
+                    f"({d['change'] * 100:+.1f} %)"
+                    for d in held
+                )
+                + "."
+            )
         diff = 0.0
         for r in results[1:]:
             if r.body_amplitudes.shape == first.body_amplitudes.shape:

@@ -171,6 +171,32 @@ def modal_results(line: ShaftLine, betas: Sequence[float | Sequence[float]]) -> 
     return [modal_analysis(line, b) for b in betas]
 
 
+# a speed loop's line is analysed free; the held line's modes are listed where they differ by more
+HELD_COMPARISON_TOLERANCE = 0.02
+
+
+def held_line_comparison(line: ShaftLine, free: ModalResult) -> list[dict[str, Any]]:
+    """For a line with a speed loop (analysed free, the loop acting through the prime-mover torque):
+    the elastic modes whose frequency with the prime-mover shaft held differs from the free one by
+    more than HELD_COMPARISON_TOLERANCE, as {mode, free_hz, held_hz, change}; [] for other lines.
+
+    Holding one coordinate interlaces the frequencies (free_(i-1) <= held_i <= free_i with the rigid
+    mode as free_0), so the i-th held mode is paired with the i-th elastic free mode."""
+    from shaftcheck.model.modes import HELD, modal_analysis
+
+    if line.prime_mover.control != "speed":
+        return []
+    beta = free.beta if line.joints else None
+    held = modal_analysis(line, beta, free.speed, boundary=HELD)
+    out = []
+    for i, h in zip(free.elastic, held.natural_frequencies_hz, strict=False):
+        f = float(free.natural_frequencies_hz[i])
+        change = float(h) / f - 1.0 if f > 0 else 0.0
+        if abs(change) > HELD_COMPARISON_TOLERANCE:
+            out.append({"mode": free.names[i], "free_hz": f, "held_hz": float(h), "change": change})
+    return out
+
+
 def campbell_results(
     spec: Spec, line: ShaftLine, modes: Sequence[ModalResult], betas: Sequence[float | Sequence[float]]
 ) -> list[CampbellResult]:
@@ -387,7 +413,11 @@ def build_results(
         "vessel": vessel_section(spec),
         "model": model_section(line),
         "modes": [
-            {"beta0_deg": math.degrees(b) if line.joints else None, **m.to_dict()}
+            {
+                "beta0_deg": math.degrees(b) if line.joints else None,
+                **m.to_dict(),
+                "held_line_differences": held_line_comparison(line, m),
+            }
             for b, m in zip(plan.betas if line.joints else [0.0], modes, strict=True)
         ],
         "campbell": {
