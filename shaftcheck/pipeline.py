@@ -325,8 +325,7 @@ def ice_input(plan: ScanPlan, case_index: int) -> IceInput:
     m = dict(cp.milling)
     m["notes"] = tuple(m.get("notes", ()))
     params = MillingParameters(**m)
-    b = {k: v for k, v in plan.bending.items() if k != "radius"}
-    bending = BendingParameters(**b)
+    bending = BendingParameters.from_dict(plan.bending)
     tables = exc.ice_tables(cp.case, params, cp.q_max, bending, dphi=ICE_TABLE_STEP)
     return IceInput(dphi=tables.dphi, torque=tables.torque, bend_c=tables.bend_c, bend_s=tables.bend_s)
 

@@ -162,3 +162,29 @@ def test_excitation_bad_spec_exit_2(tmp_path: Path) -> None:
     assert json.loads(r.stdout)["ok"] is False
     r = runner.invoke(app, ["excitation", str(p)])
     assert r.exit_code == 2 and "Traceback" not in r.output
+
+
+def test_excitation_bending_moment_peak_is_the_single_blade_closed_form() -> None:
+    """The main example, case 4 (Cq 0.5, alpha_i 45 deg: one blade loaded at a time with Z = 4): one
+    blade with torque Q gives M_y = Q ((L/r) sin psi - k cos psi), k = r |F_b| / Q_max, whose largest
+    magnitude over the azimuth psi is Q sqrt((L/r)^2 + k^2); the sequence's largest Q is Cq Q_max, so
+    the peak over psi_c is 0.5 Q_max sqrt((L/r)^2 + k^2) (docs/rules.md, "Ice bending moment at the
+    joint"). The CSV carries the two components, and the text names the joint."""
+    from shaftcheck.resources import examples_dir
+
+    example = examples_dir() / "polar_tug.yaml"
+    r = runner.invoke(app, ["excitation", str(example), "--json"])
+    assert r.exit_code == 0, r.output
+    doc = json.loads(r.stdout)
+    bend = doc["bending"]
+    assert bend["enabled"] and bend["joint"] == "UJ2"
+    q_max = doc["q_max"]["value"]
+    lr, k = bend["L"] / bend["radius"], bend["radius"] * abs(bend["F_b"]) / q_max
+    case4 = next(c for c in doc["cases"] if c["case"] == 4)
+    expected = 0.5 * q_max * math.hypot(lr, k) * bend["scale"]
+    assert case4["bending"]["peak_Nm"] == pytest.approx(expected, rel=1e-6)
+    # psi_c = 0 reaches only the components' own peak, never more than over every psi_c
+    assert case4["bending"]["peak_at_psi_c_0_Nm"] <= case4["bending"]["peak_Nm"]
+    r = runner.invoke(app, ["excitation", str(example), "--case", "4"])
+    assert r.exit_code == 0, r.output
+    assert "Ice bending moment at UJ2" in " ".join(r.output.split())

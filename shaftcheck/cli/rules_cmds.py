@@ -258,19 +258,27 @@ def excitation_cmd(
         common.fail(f"--plot must end in .png or .svg (got {plot.name})", common.Exit.BAD_INPUT, as_json)
     spec = common.load_spec_or_exit(file, as_json)
 
-    from shaftcheck.excitation import excitation_order_spectrum, ice_tables, milling_for_spec, q_max_for_spec
+    from shaftcheck.excitation import (
+        bending_for_spec,
+        excitation_order_spectrum,
+        ice_tables,
+        milling_for_spec,
+        q_max_for_spec,
+    )
     from shaftcheck.rules import load_ruleset
 
     try:
         rs = load_ruleset(spec.vessel.rules)
         qd = q_max_for_spec(spec, rs, None if speed is None else speed * 2 * math.pi / 60)
+        bending = bending_for_spec(spec, rs)
         analysed = spec.analysis.case_numbers()
         cases = [case] if case is not None else analysed
         results = []
         for c in cases:
             params = milling_for_spec(spec, c, rs)
-            tables = ice_tables(c, params, qd.value, None, dphi=2 * math.pi / _PLOT_STEPS_PER_REV)
+            tables = ice_tables(c, params, qd.value, bending, dphi=2 * math.pi / _PLOT_STEPS_PER_REV)
             summ = tables.summary()
+            summ["bending"] = _bending_summary(tables)
             spec_z = excitation_order_spectrum(params, qd.value, _PLOT_STEPS_PER_REV)
             z = params.blades
             summ["order_amplitude"] = {"Z": spec_z.at(z), "2Z": spec_z.at(2 * z)}
@@ -306,6 +314,7 @@ def excitation_cmd(
                     for p, _, s in results
                 ],
                 "analysis_cases": analysed,
+                "bending": {**bending.to_dict(), "joint": _bending_joint(spec)},
                 "files": files,
             }
         )
@@ -357,6 +366,7 @@ def excitation_cmd(
                 highlight=False,
                 markup=False,
             )
+    _print_bending(out, results, bending, _bending_joint(spec))
     notes = sorted({n for params, _, _ in results for n in params.notes})
     for n in notes:
         out.print(f"note: {n}", highlight=False, markup=False)
@@ -364,13 +374,85 @@ def excitation_cmd(
         out.print(f"wrote {what}: {path}", highlight=False, markup=False)
 
 
+def _bending_joint(spec: Any) -> str | None:
+    """Name of the Cardan joint nearest the propeller, the one the ice bending moment acts on."""
+    names = [item.cardan.name for item in spec.line if item.cardan is not None]
+    return names[-1] if names else None
+
+
+def _bending_summary(tables: Any) -> dict[str, Any]:
+    """The ice bending moment of one case: M_y = cos(psi_c) bend_c + sin(psi_c) bend_s; its largest
+    magnitude over the sequence and every psi_c, sqrt(bend_c^2 + bend_s^2), where (propeller angle)
+    and for which psi_c it occurs; and the largest |M_y| for psi_c = 0 [N*m, deg]."""
+    import numpy as np
+
+    if not tables.bending.enabled:
+        return {"enabled": False, "note": tables.bending.note}
+    env = np.hypot(tables.bend_c, tables.bend_s)
+    k = int(np.argmax(env))
+    k0 = int(np.argmax(np.abs(tables.bend_c)))
+    return {
+        "enabled": True,
+        "peak_Nm": float(env[k]),
+        "angle_of_peak_deg": math.degrees(float(tables.phi[k])),
+        "psi_c_of_peak_deg": math.degrees(math.atan2(float(tables.bend_s[k]), float(tables.bend_c[k])))
+        % 360.0,
+        "peak_at_psi_c_0_Nm": float(abs(tables.bend_c[k0])),
+        "angle_of_peak_at_psi_c_0_deg": math.degrees(float(tables.phi[k0])),
+    }
+
+
+def _print_bending(out: Any, results: list, bending: Any, joint: str | None) -> None:
+    if not bending.enabled:
+        out.print(f"ice bending moment: not applied ({bending.note})", highlight=False, markup=False)
+        return
+    table = Table(
+        title=f"Ice bending moment at {joint}: M_y = cos(psi_c) B_c(phi) + sin(psi_c) B_s(phi) "
+        f"(|F_b| = {abs(bending.F_b) / 1e3:.4g} kN, load radius {bending.radius:.4g} m, "
+        f"L = {bending.L:.4g} m, scale {bending.scale:g})"
+    )
+    for col in (
+        "case",
+        "peak kN*m (any psi_c)",
+        "at phi deg",
+        "psi_c deg",
+        "peak kN*m (psi_c = 0)",
+        "at phi deg",
+    ):
+        table.add_column(col, justify="right")
+    for params, _, s in results:
+        b = s["bending"]
+        table.add_row(
+            str(params.case),
+            f"{b['peak_Nm'] / 1e3:.4g}",
+            f"{b['angle_of_peak_deg']:.1f}",
+            f"{b['psi_c_of_peak_deg']:.1f}",
+            f"{b['peak_at_psi_c_0_Nm'] / 1e3:.4g}",
+            f"{b['angle_of_peak_at_psi_c_0_deg']:.1f}",
+        )
+    out.print(table)
+    out.print(
+        "psi_c: azimuth of the first blade to hit, from the shafts' plane; 'shaftcheck run' and "
+        "'simulate' take it as the propeller angle at the first impact. The moment does not depend on "
+        "the inclination.",
+        highlight=False,
+        markup=False,
+    )
+
+
 def _write_csv(path: Path, results: list) -> None:
     from shaftcheck.atomic import write_text
 
     phi = results[0][1].phi
+    bent = results[0][1].bending.enabled
     cols = [r[1].torque for r in results]
+    names = [f"case{r[0].case}_torque_Nm" for r in results]
+    if bent:  # the ice bending moment's two components (M_y = cos psi_c bend_c + sin psi_c bend_s)
+        for r in results:
+            cols += [r[1].bend_c, r[1].bend_s]
+            names += [f"case{r[0].case}_bend_c_Nm", f"case{r[0].case}_bend_s_Nm"]
     buf = io.StringIO()
-    buf.write("phi_deg," + ",".join(f"case{r[0].case}_torque_Nm" for r in results) + "\n")
+    buf.write("phi_deg," + ",".join(names) + "\n")
     for j in range(phi.size):
         buf.write(f"{math.degrees(phi[j]):.4f}," + ",".join(f"{c[j]:.6g}" for c in cols) + "\n")
     write_text(path, buf.getvalue())
@@ -386,8 +468,35 @@ def _write_plot(path: Path, results: list, spec: Any, qd: Any) -> None:
 
     fmt = path.suffix.lower().lstrip(".")
     with matplotlib.rc_context({"svg.hashsalt": "shaftcheck", "svg.fonttype": "path"}):
-        fig, ax = plt.subplots(figsize=(9.0, 4.5), dpi=120)
+        bent = results[0][1].bending.enabled
+        fig, axes = plt.subplots(
+            2 if bent else 1, 1, figsize=(9.0, 7.5 if bent else 4.5), dpi=120, squeeze=False
+        )
+        ax = axes[0, 0]
         try:
+            if bent:  # the ice bending moment at the joint: largest over psi_c (solid), psi_c = 0 (dashed)
+                bx = axes[1, 0]
+                for k, (params, tables, _) in enumerate(results):
+                    deg = tables.phi * (180.0 / math.pi)
+                    env = (tables.bend_c**2 + tables.bend_s**2) ** 0.5
+                    bx.plot(
+                        deg, env / 1e3, lw=1.0, color=f"C{k}", label=f"case {params.case}: largest over psi_c"
+                    )
+                    bx.plot(
+                        deg,
+                        tables.bend_c / 1e3,
+                        lw=0.6,
+                        ls="--",
+                        color=f"C{k}",
+                        label=f"case {params.case}: psi_c = 0",
+                    )
+                bx.axhline(0.0, color="0.6", lw=0.5)
+                bx.set_xlabel("propeller angle from the first impact [deg]")
+                bx.set_ylabel(f"ice bending moment at {_bending_joint(spec)} [kN*m]")
+                bx.grid(True, alpha=0.3)
+                bx.legend(
+                    loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=4, fontsize="small", frameon=False
+                )
             for params, tables, _ in results:
                 ax.plot(
                     tables.phi * (180.0 / math.pi),

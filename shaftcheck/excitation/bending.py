@@ -103,6 +103,13 @@ class BendingParameters:
     def to_dict(self) -> dict[str, Any]:
         return {**asdict(self), "radius": self.radius if self.enabled else None}
 
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> BendingParameters:
+        """Inverse of :meth:`to_dict` (``radius`` is derived, not read); an empty mapping: disabled."""
+        if not d:
+            return cls(enabled=False)
+        return cls(**{k: v for k, v in d.items() if k != "radius"})
+
 
 def propeller_frame(beta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Unit vectors (x', y', n2) of the propeller frame for inclination beta [rad] (module docstring)."""

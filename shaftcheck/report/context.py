@@ -1105,6 +1105,30 @@ class DossierBuilder:
                     "orders).",
                 )
             )
+        bent = [cv for cv in curves if cv.get("bend_c") is not None and cv.get("bend_s") is not None]
+        if bent:
+            joints = list(_g(self.model, "joints", default=[]))
+            joint = str(joints[-1].get("name", "the joint")) if joints else "the joint"
+            items.append(
+                self.n.figure(
+                    job(
+                        "ice_bending_figure",
+                        [cv.get("angle_deg", []) for cv in bent],
+                        [cv["bend_c"] for cv in bent],
+                        [cv["bend_s"] for cv in bent],
+                        [int(cv.get("case", 0)) for cv in bent],
+                        joint,
+                    ),
+                    f"Ice bending moment at {joint}",
+                    "The moment of the blade ice loads (tangential Q/r and axial F_b Q/Q_max at the load "
+                    f"radius) about the normal to the shafts' plane at {joint}, the joint nearest the "
+                    "propeller, against propeller angle: M_y = cos ψ_c B_c(φ) + sin ψ_c B_s(φ), ψ_c the "
+                    "azimuth of the first blade to hit, measured from the shafts' plane. Solid: the largest "
+                    "magnitude over every ψ_c, √(B_c² + B_s²); dashed: M_y for ψ_c = 0. It does not depend "
+                    "on the inclination. The scan applies ψ_c = the propeller angle at the first impact, "
+                    "which turns with the start phase.",
+                )
+            )
         self.section("excitation", None, figures=items)
 
     # ---- sweeps -------------------------------------------------------------------------------------

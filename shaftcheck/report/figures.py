@@ -332,6 +332,51 @@ def excitation_figure(
     return fig
 
 
+def ice_bending_figure(
+    phi_deg: Sequence[Sequence[float]],
+    bend_c: Sequence[Sequence[float]],
+    bend_s: Sequence[Sequence[float]],
+    cases: Sequence[int],
+    joint: str,
+) -> Figure:
+    """Ice bending moment at the joint nearest the propeller against propeller angle, every case.
+
+    M_y(phi) = cos(psi_c) bend_c(phi) + sin(psi_c) bend_s(phi) for a first-impact blade azimuth psi_c;
+    drawn are its largest magnitude over all psi_c, sqrt(bend_c^2 + bend_s^2) (solid), and M_y at
+    psi_c = 0, bend_c (thin), per case.
+
+    Parameters
+    ----------
+    phi_deg : per case, propeller angle from the first impact [deg]
+    bend_c, bend_s : per case, the two components on that grid [N*m]
+    cases : rule excitation case numbers (1..4), one per curve
+    joint : name of the joint the moment acts on (axis label)
+    """
+    fig = Figure(figsize=(FIG_WIDTH, 2.6), layout="constrained")
+    ax = fig.subplots()
+    top, bottom = 0.0, 0.0
+    for phi, bc, bs, case in zip(phi_deg, bend_c, bend_s, cases, strict=True):
+        x = np.asarray(phi, dtype=float)
+        c = np.asarray(bc, dtype=float) / 1e3
+        s_ = np.asarray(bs, dtype=float) / 1e3
+        env = np.hypot(c, s_)
+        colour = case_colour(case)
+        ax.plot(x, env, color=colour, lw=1.0, label=f"case {case}: largest over ψ_c")
+        ax.plot(x, c, color=colour, lw=0.6, ls="--", label=f"case {case}: ψ_c = 0")
+        top = max(top, float(env.max(initial=0.0)), float(c.max(initial=0.0)))
+        bottom = min(bottom, float(c.min(initial=0.0)))
+        if x.size:
+            ax.set_xlim(0.0, max(ax.get_xlim()[1], float(x[-1])))
+    ax.axhline(0.0, color="0.6", lw=0.5)
+    ax.set_xlabel("propeller angle from the first impact φ [deg]")
+    ax.set_ylabel(f"M_y at {joint} [kN·m]")
+    if top > 0:
+        ax.set_ylim(1.1 * bottom - 0.05 * top, 1.1 * top)
+    _finish(ax, legend=False)
+    _legend_below(fig, [ax], ncol=4)
+    return fig
+
+
 # --------------------------------------------------------------------------------------------------
 # scan: speed sweeps, dangerous phase, inclination envelopes
 

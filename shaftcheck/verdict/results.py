@@ -255,16 +255,26 @@ def rule_loads_section(
 
 
 def excitation_curves_section(plan: ScanPlan, blades: int) -> list[dict[str, Any]]:
-    """Per case: the total ice torque [N*m] on a 0.5 deg propeller-angle grid over the sequence, and
-    its order spectrum up to 10 Z."""
-    from shaftcheck.excitation.milling import excitation_order_spectrum, ice_torque
+    """Per case: the total ice torque [N*m] on a 0.5 deg propeller-angle grid over the sequence, its
+    order spectrum up to 10 Z, and, where the ice bending model is on, the components ``bend_c``,
+    ``bend_s`` [N*m] of the ice bending moment at the joint nearest the propeller on the same grid
+    (M_y = cos(psi_c) bend_c + sin(psi_c) bend_s, psi_c the blade azimuth at the first impact)."""
+    from shaftcheck.excitation.bending import BendingParameters, bending_tables
+    from shaftcheck.excitation.milling import blade_ice_torque, excitation_order_spectrum, ice_torque
 
+    bending = BendingParameters.from_dict(plan.bending)
     out = []
     for c, cp in enumerate(plan.cases):
         params = _milling(plan, c)
         n = math.ceil(params.n_q * 360.0 / ANGLE_STEP_DEG - 1e-9)
         angle = np.arange(n + 1) * ANGLE_STEP_DEG
-        torque = ice_torque(np.radians(angle), params, cp.q_max)
+        phi = np.radians(angle)
+        torque = ice_torque(phi, params, cp.q_max)
+        bend: dict[str, Any] = {}
+        if bending.enabled:
+            per_blade = np.array([blade_ice_torque(phi, i, params, cp.q_max) for i in range(params.blades)])
+            bend_c, bend_s = bending_tables(phi, per_blade, bending, cp.q_max)
+            bend = {"bend_c": bend_c.tolist(), "bend_s": bend_s.tolist()}
         spec_o = excitation_order_spectrum(params, cp.q_max)
         keep = spec_o.orders <= SPECTRUM_MAX_ORDER_PER_BLADE * blades + 1e-9
         out.append(
@@ -272,6 +282,7 @@ def excitation_curves_section(plan: ScanPlan, blades: int) -> list[dict[str, Any
                 "case": cp.case,
                 "angle_deg": angle.tolist(),
                 "torque": torque.tolist(),
+                **bend,
                 "order_spectrum": {
                     "orders": spec_o.orders[keep].tolist(),
                     "amplitude": spec_o.amplitude[keep].tolist(),
