@@ -327,7 +327,13 @@ def ice_input(plan: ScanPlan, case_index: int) -> IceInput:
     params = MillingParameters(**m)
     bending = BendingParameters.from_dict(plan.bending)
     tables = exc.ice_tables(cp.case, params, cp.q_max, bending, dphi=ICE_TABLE_STEP)
-    return IceInput(dphi=tables.dphi, torque=tables.torque, bend_c=tables.bend_c, bend_s=tables.bend_s)
+    return IceInput(
+        dphi=tables.dphi,
+        torque=tables.torque,
+        bend_c=tables.bend_c,
+        bend_s=tables.bend_s,
+        psi_c=bending.first_contact_azimuth if bending.enabled else None,
+    )
 
 
 def scan_inputs(line: ShaftLine, plan: ScanPlan) -> ScanInputs:

@@ -139,3 +139,61 @@ def test_mirrored_phases_equal_a_direct_run():
     for f in ("prop_speed_min", "motor_speed_min"):
         ref = getattr(direct, f)
         assert np.abs(getattr(mirrored, f) - ref).max() <= 1e-7 * np.abs(ref).max()
+
+
+def _fixed_psi_c(text: str, value: str) -> str:
+    old = "  coupling_tol: 1e-9\n"
+    assert text.count(old) == 1
+    return text.replace(old, old + f"  ice_bending: {{first_contact_azimuth: {value}}}\n")
+
+
+def test_a_fixed_first_contact_azimuth_lets_the_moving_inclination_mirror_at_180_deg():
+    """With psi_c given (analysis.ice_bending.first_contact_azimuth) the ice bending moment no longer
+    turns with the start phase, so the main example with its moving inclinations has the joints'
+    period, 180 deg, where with psi_c = the propeller angle it has 360 deg; the mirrored phases equal
+    a direct run as in the held case above."""
+    text = _fixed_psi_c(_text("polar_tug"), "30 deg")
+    assert _period_deg(_text("polar_tug")) == pytest.approx(360.0)
+    assert _period_deg(text) == pytest.approx(360.0)  # response_period alone: the plan decides
+    phases = [float(x) for x in range(0, 360, 45)]
+    mirrored = _unit(text, True, phases)
+    direct = _unit(text, False, phases)
+    assert mirrored.ok and direct.ok
+    assert mirrored.phases_run == 4 and mirrored.phase_period_deg == pytest.approx(180.0)
+    scale = np.maximum(np.abs(direct.spring_max), np.abs(direct.spring_min)).max(axis=0)
+    for f in ("spring_max", "spring_min"):
+        d = np.abs(getattr(mirrored, f) - getattr(direct, f)) / scale
+        assert d.max() <= 1e-7, (f, d.max())
+    # the inclination, lightly damped, is more sensitive to the snapshot landing: 5e-7 of its value
+    for f in ("beta_max", "beta_min"):
+        d = np.abs(getattr(mirrored, f) - getattr(direct, f)) / np.abs(getattr(direct, f)).max()
+        assert d.max() <= 1e-6, (f, d.max())
+
+
+def test_the_default_psi_c_is_the_propeller_angle_and_a_given_one_is_applied():
+    """A run with psi_c given as exactly the propeller angle that the default takes at the first impact
+    reproduces the default run; another psi_c changes the inclination's response (the bending moment
+    is the only load it enters)."""
+    from shaftcheck.scan.unit import unit_steady_state
+    from shaftcheck.solver.run import body_states, ice_history
+
+    spec = load_spec_text(_text("polar_tug"), "model.yaml")
+    line = build_model(spec)
+    plan = make_plan(spec, line)
+    inputs = scan_inputs(line, plan)
+    s, b = len(plan.speeds) // 2, len(plan.betas) - 1
+    sysb, op, st, steady = unit_steady_state(
+        inputs.system, inputs.coord_ratios, plan, 0, s, b, np.radians([70.0])
+    )
+    ice = inputs.ice[(0, b)]
+    assert ice.psi_c is None
+    angles, _ = body_states(sysb, steady.snap_q[0], steady.snap_v[0])
+    psi = float(np.mod(angles[0, line.propeller.body], 2 * math.pi))
+    runs = {}
+    for key, value in (("default", None), ("same", psi), ("other", psi + math.pi / 2)):
+        h = ice_history(sysb, op, st, steady, 0, replace(ice, psi_c=value), record_every=1)
+        beta = h.q[:, line.beta_coordinate(line.dynamic_joints[-1])]
+        runs[key] = (h.peak_abs.copy(), float(beta.max() - beta.min()))  # the inclination's excursion
+    assert np.allclose(runs["same"][0], runs["default"][0], rtol=1e-12, atol=0.0)
+    assert runs["same"][1] == pytest.approx(runs["default"][1], rel=1e-12)
+    assert abs(runs["other"][1] / runs["default"][1] - 1.0) > 1e-3

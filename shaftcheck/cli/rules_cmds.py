@@ -431,10 +431,16 @@ def _print_bending(out: Any, results: list, bending: Any, joint: str | None) -> 
             f"{b['angle_of_peak_at_psi_c_0_deg']:.1f}",
         )
     out.print(table)
+    applied = (
+        "take it as the propeller angle at the first impact (analysis.ice_bending.first_contact_azimuth: "
+        "propeller_angle)"
+        if bending.first_contact_azimuth is None
+        else f"apply psi_c = {math.degrees(bending.first_contact_azimuth):.4g} deg "
+        "(analysis.ice_bending.first_contact_azimuth)"
+    )
     out.print(
         "psi_c: azimuth of the first blade to hit, from the shafts' plane; 'shaftcheck run' and "
-        "'simulate' take it as the propeller angle at the first impact. The moment does not depend on "
-        "the inclination.",
+        f"'simulate' {applied}. The moment does not depend on the inclination.",
         highlight=False,
         markup=False,
     )

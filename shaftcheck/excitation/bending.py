@@ -58,8 +58,9 @@ class BendingParameters:
     ``L`` is the axial distance from the joint centre to the propeller plane [m], ``D`` the propeller
     diameter [m], ``beta`` the joint inclination [rad] (M_y does not depend on it; it is kept for the full
     moment vector), ``F_b`` the rule backward blade force [N] (its magnitude is used), ``scale`` a
-    multiplier on the moment, ``radius_fraction`` the load radius as a fraction of D. When ``enabled``
-    is False the moment is zero and the geometry is not needed.
+    multiplier on the moment, ``radius_fraction`` the load radius as a fraction of D,
+    ``first_contact_azimuth`` psi_c [rad] (None: the propeller angle at the first impact). When
+    ``enabled`` is False the moment is zero and the geometry is not needed.
     """
 
     enabled: bool = True
@@ -70,8 +71,15 @@ class BendingParameters:
     F_b: float = 0.0
     D: float = 0.0
     note: str = ""
+    # azimuth of the first blade to hit, from the shafts' plane [rad]; None: the propeller angle at the
+    # first impact (which turns with the scan's start phase)
+    first_contact_azimuth: float | None = None
 
     def __post_init__(self) -> None:
+        if self.first_contact_azimuth is not None and not math.isfinite(self.first_contact_azimuth):
+            raise ModelError(
+                f"ice bending model: first_contact_azimuth must be finite, got {self.first_contact_azimuth!r}"
+            )
         if not self.enabled:
             return
         checks = (

@@ -205,6 +205,11 @@ def bending_for_spec(
         beta=joints[-1].beta if beta is None else float(beta),
         F_b=fb.value,
         D=spec.propeller.diameter,
+        first_contact_azimuth=(
+            None
+            if ib.first_contact_azimuth == "propeller_angle"
+            else math.remainder(float(ib.first_contact_azimuth), 2 * math.pi) % (2 * math.pi)
+        ),
         note=f"F_b = {fb.value / 1e3:.4g} kN ({fb.ruleset} {fb.clause}, {fb.status}); "
         f"joint {joints[-1].name!r}",
     )

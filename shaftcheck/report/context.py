@@ -1109,6 +1109,14 @@ class DossierBuilder:
         if bent:
             joints = list(_g(self.model, "joints", default=[]))
             joint = str(joints[-1].get("name", "the joint")) if joints else "the joint"
+            psi_c = _g(self.doc, "rule_loads", "bending", "first_contact_azimuth", default=None)
+            applied = (
+                "The scan applies ψ_c = the propeller angle at the first impact, which turns with the "
+                "start phase (analysis.ice_bending.first_contact_azimuth: propeller_angle)."
+                if psi_c is None
+                else f"The scan applies ψ_c = {num(math.degrees(float(psi_c)), 4)}° at every start phase "
+                "(analysis.ice_bending.first_contact_azimuth)."
+            )
             items.append(
                 self.n.figure(
                     job(
@@ -1125,8 +1133,7 @@ class DossierBuilder:
                     "propeller, against propeller angle: M_y = cos ψ_c B_c(φ) + sin ψ_c B_s(φ), ψ_c the "
                     "azimuth of the first blade to hit, measured from the shafts' plane. Solid: the largest "
                     "magnitude over every ψ_c, √(B_c² + B_s²); dashed: M_y for ψ_c = 0. It does not depend "
-                    "on the inclination. The scan applies ψ_c = the propeller angle at the first impact, "
-                    "which turns with the start phase.",
+                    "on the inclination. " + applied,
                 )
             )
         self.section("excitation", None, figures=items)

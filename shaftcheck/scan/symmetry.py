@@ -12,7 +12,8 @@ reference body):
 * a prime-mover harmonic A sin(order theta + phase) needs order * rho_m * Delta to be a multiple of
   2 pi, a blade-rate harmonic of the propeller order * rho_p * Delta;
 * the ice bending moment on a moving inclination, cos(psi_c) bend_c + sin(psi_c) bend_s with psi_c
-  the propeller angle at the first impact, needs rho_p * Delta to be a multiple of 2 pi;
+  the propeller angle at the first impact, needs rho_p * Delta to be a multiple of 2 pi (with a
+  given, fixed psi_c, analysis.ice_bending.first_contact_azimuth, it needs nothing);
 * springs, dampers, gears, the propeller law, the torque-speed curve and the speed controller depend
   on speeds and on twists between bodies of equal mean speed, and the ice torque table on the
   propeller angle since the first impact: none of them restricts Delta.
@@ -75,10 +76,14 @@ def _is_multiple(x: float, unit: float) -> bool:
     return abs(k - round(k)) <= INTEGER_TOLERANCE * max(1.0, abs(k))
 
 
-def response_period(sysa: SystemArrays, coord_ratios: np.ndarray, phase_step: float) -> float:
+def response_period(
+    sysa: SystemArrays, coord_ratios: np.ndarray, phase_step: float, bending_follows_propeller: bool = True
+) -> float:
     """The period [rad] of the ice response in the start phase (module docstring): the smallest
     multiple of ``phase_step`` [rad] dividing 2 pi that leaves every position-dependent term
-    unchanged; 2 pi when nothing smaller does."""
+    unchanged; 2 pi when nothing smaller does. ``bending_follows_propeller``: the ice bending moment's
+    psi_c is the propeller angle at the first impact (IceInput.psi_c None); a fixed psi_c puts no
+    condition on the period."""
     rho = body_speed_ratios(sysa, coord_ratios)
     ref = rho[int(sysa.load_i[L_PHASE_BODY])]
     if ref <= 0:
@@ -98,7 +103,7 @@ def response_period(sysa: SystemArrays, coord_ratios: np.ndarray, phase_step: fl
     for order, amplitude, _phase in np.asarray(sysa.prop_harmonics).reshape(-1, 3):
         if amplitude != 0.0:
             conditions.append((order * rho_p, 2 * math.pi))
-    if int(sysa.load_i[L_BEND_COORD]) >= 0:
+    if int(sysa.load_i[L_BEND_COORD]) >= 0 and bending_follows_propeller:
         conditions.append((rho_p, 2 * math.pi))
     for k in range(1, n + 1):
         delta = k * phase_step

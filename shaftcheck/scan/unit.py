@@ -273,7 +273,8 @@ def phase_classes_for(sysa: SystemArrays, coord_ratios: np.ndarray, plan: ScanPl
     if not plan.mirror_phases or len(phases) < 2:
         return phase_classes(phases, 2 * math.pi)
     step = math.radians(min(np.diff(sorted(phases)))) if len(phases) > 1 else 2 * math.pi
-    return phase_classes(phases, response_period(sysa, coord_ratios, step))
+    follows = (plan.bending or {}).get("first_contact_azimuth") is None  # psi_c = the propeller angle
+    return phase_classes(phases, response_period(sysa, coord_ratios, step, follows))
 
 
 def run_unit(

@@ -675,9 +675,11 @@ def _start_lanes(
     z: np.ndarray,
     e: np.ndarray,
     width: int,
+    psi_c: float | None = None,
 ) -> None:
     """Load the first ``len(q)`` lanes with states (the rest repeat the last one), set each lane's
-    first-impact angle and a consistent acceleration, and reset the iteration state."""
+    first-impact angle, its first-impact blade azimuth (``psi_c`` [rad], or the propeller angle at the
+    first impact when None: IceInput) and a consistent acceleration, and reset the iteration state."""
     m = q.shape[0]
     idx = np.minimum(np.arange(width), m - 1)
     L.coord[rc.Q, :, :width] = q[idx].T
@@ -693,8 +695,9 @@ def _start_lanes(
     residual(sy, _ice_record(None), L, width, 0.0, 0.0)
     th_p0 = L.body[rc.TH, int(sysa.load_i[L_PROP_BODY]), :width]
     L.lane[rc.TH_P0, :width] = th_p0
-    L.lane[rc.COS_C, :width] = np.cos(th_p0)
-    L.lane[rc.SIN_C, :width] = np.sin(th_p0)
+    psi = th_p0 if psi_c is None else np.full(width, float(psi_c))
+    L.lane[rc.COS_C, :width] = np.cos(psi)
+    L.lane[rc.SIN_C, :width] = np.sin(psi)
     mk.consistent_acceleration(sy, ice, L, width, 0.0)
 
 
@@ -743,7 +746,16 @@ def ice_batch(
         w = min(width, 16 * math.ceil(m / 16))
         sl = slice(lo, lo + m)
         _start_lanes(
-            sysa, sy, icer, L, steady.snap_q[sl], steady.snap_v[sl], steady.snap_z[sl], steady.snap_e[sl], w
+            sysa,
+            sy,
+            icer,
+            L,
+            steady.snap_q[sl],
+            steady.snap_v[sl],
+            steady.snap_z[sl],
+            steady.snap_e[sl],
+            w,
+            ice.psi_c,
         )
         work, E = _envelope(sysa, width), _envelope(sysa, width)
         _, done, _, _, iters, formed = mk.march(
@@ -849,9 +861,8 @@ def ice_history(
     sl = slice(phase_index, phase_index + 1)
     L = _lanes(sysa, 1)
     S = _lanes(sysa, 1)
-    _start_lanes(
-        sysa, sy, icer, L, steady.snap_q[sl], steady.snap_v[sl], steady.snap_z[sl], steady.snap_e[sl], 1
-    )
+    q, v, z, e = steady.snap_q[sl], steady.snap_v[sl], steady.snap_z[sl], steady.snap_e[sl]
+    _start_lanes(sysa, sy, icer, L, q, v, z, e, 1, ice.psi_c)
     work, E = _envelope(sysa, 1), _envelope(sysa, 1)
     rec = rc.new_record(max(1, int(record_every)), max_steps, n, ns)
     _, _, _, taken, _, _ = mk.march(

@@ -44,14 +44,16 @@ class IceInput:
     """Tabulated ice excitation on a uniform grid of propeller angle since the first impact.
 
     ``torque`` [N*m] acts against the rotation of the propeller body; the bending moment on the beta
-    coordinate ``L_BEND_COORD`` is cos(psi_c)*bend_c + sin(psi_c)*bend_s [N*m], psi_c being the
-    propeller body angle at the first impact. Outside the table the ice load is zero.
+    coordinate ``L_BEND_COORD`` is cos(psi_c)*bend_c + sin(psi_c)*bend_s [N*m], psi_c being ``psi_c``
+    [rad], the azimuth of the first blade to hit from the shafts' plane, or, when None, the propeller
+    body angle at the first impact. Outside the table the ice load is zero.
     """
 
     dphi: float
     torque: np.ndarray
     bend_c: np.ndarray
     bend_s: np.ndarray
+    psi_c: float | None = None
 
     @staticmethod
     def none() -> IceInput:

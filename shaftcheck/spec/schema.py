@@ -796,6 +796,11 @@ class IceBending(StrictModel):
     enabled: bool = Field(default=True, description="apply the ice bending moment to dynamic joints")
     scale: Number = Field(default=1.0, ge=0, le=10, description="factor on the default ice bending moment")
     radius_fraction: Number = Field(default=0.35, gt=0, lt=0.5, description="load radius / D")
+    first_contact_azimuth: Literal["propeller_angle"] | Angle = Field(
+        default="propeller_angle",
+        description="azimuth psi_c of the first blade to hit the ice, from the shafts' plane [deg], or "
+        "'propeller_angle': the propeller's angle at the first impact, turning with the start phase",
+    )
 
 
 def _time_or_auto(v: Any) -> Any:
