@@ -168,6 +168,12 @@ def speed_grid(
         pts.append((wb / RPM, "bollard", "MCR bollard"))
     elif spec.propeller.pitch == "fixed":
         notes.append("fixed-pitch propeller without a bollard speed: the bollard condition is not scanned")
+    else:
+        notes.append(
+            "controllable-pitch propeller: at MCR bollard the pitch is reduced to hold the nominal speed "
+            "at the MCR torque, which is the scan's MCR point"
+        )
+    notes += bollard_notes(spec, line, wb)
     orders = default_orders(line)
     engine = [o.order for o in orders if o.source == "prime_mover"]
     first_engine = min(engine) if engine else None
@@ -207,6 +213,50 @@ def speed_grid(
         for r, k, lab in merged
     ]
     return merged, notes
+
+
+def bollard_notes(spec: Spec, line: ShaftLine, wb: float | None) -> list[str]:
+    """What the prime mover's torque curve says of a fixed-pitch propeller's MCR bollard point: the
+    torque and output it gives at the given bollard speed ``wb`` [rad/s of the propeller] and the
+    bollard-to-free-running torque ratio that absorbs it there; with ``propeller.bollard_torque_ratio``
+    the speed where that bollard torque meets the curve
+    (:func:`shaftcheck.excitation.bollard_speed_on_torque_curve`), and a note starting with 'warning:'
+    when the given speed differs from it by more than 1 %."""
+    pr = spec.propeller
+    if pr.pitch != "fixed":
+        return []
+    gear = 1.0 / line.speed_ratio(line.propeller.body)  # prime-mover speed per propeller speed
+    curve = np.array(line.prime_mover.torque_curve, dtype=float).reshape(-1, 2)
+    curve_w, curve_t = curve[:, 0] / gear, curve[:, 1] * gear  # on the propeller shaft
+    q_n, w_n = line.propeller.torque_at_rated, line.propeller.rated_speed
+    notes = []
+    if wb is not None:
+        t_b = float(np.interp(wb, curve_w, curve_t))
+        p_b = t_b * wb
+        implied = t_b / (q_n * (wb / w_n) ** 2)
+        share = 100 * p_b / line.prime_mover.rated_power
+        notes.append(
+            f"MCR bollard at {wb / RPM:.4g} rpm: the torque curve gives {t_b / 1e3:.4g} kN*m at the "
+            f"propeller ({p_b / 1e3:.4g} kW, {share:.0f} % of the rated power), which the propeller "
+            f"absorbs there if its bollard torque is {implied:.3g} times its free-running torque"
+        )
+    ratio = pr.bollard_torque_ratio
+    if ratio is None:
+        return notes
+    w_curve = exc.bollard_speed_on_torque_curve(q_n, w_n, float(ratio), curve_w, curve_t)
+    if wb is None:
+        notes.append(
+            f"bollard torque ratio {ratio:g}: the MCR bollard point is at {w_curve / RPM:.4g} rpm on the "
+            "torque curve; give propeller.bollard_speed to scan it"
+        )
+    elif abs(wb / w_curve - 1.0) > exc.BOLLARD_SPEED_TOLERANCE:
+        notes.append(
+            f"warning: the given MCR bollard speed {wb / RPM:.4g} rpm disagrees with the torque curve: a "
+            f"propeller whose bollard torque is {ratio:g} times its free-running torque meets the curve at "
+            f"{w_curve / RPM:.4g} rpm ({100 * (wb / w_curve - 1.0):+.1f} %); the scan and Q_max use the "
+            "given speed"
+        )
+    return notes
 
 
 def _speed_stop(spec: Spec, line: ShaftLine, stop: float, mcr: float) -> float:

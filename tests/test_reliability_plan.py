@@ -14,6 +14,7 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 from test_reliability_models import K_SHAFT, edit
 from typer.testing import CliRunner
@@ -147,3 +148,42 @@ def test_the_first_engine_harmonic_resonance_is_refined_like_a_blade_order_one()
     # the example's own range has no engine-order resonance: nothing refined there
     grid0, _ = speed_grid(load_spec(examples_dir() / "baltic_diesel_geared.yaml"), line)
     assert not [lab for _, k, lab in grid0 if k == "resonance" and "prime mover" in lab]
+
+
+def test_bollard_speed_on_the_torque_curve_is_the_quadratics_root():
+    """k Q_n (w/w_n)^2 = a + b w on a sloped segment of the curve: the positive root of
+    (k Q_n / w_n^2) w^2 - b w - a = 0; on a flat part sqrt(T / (k Q_n)) w_n."""
+    from shaftcheck.excitation import bollard_speed_on_torque_curve
+
+    q_n, w_n, k = 7640.0, 78.54, 1.25
+    a, b = 12000.0, -40.0  # a falling torque line, 12 kN*m at standstill
+    speeds = np.array([0.0, 200.0])
+    w = bollard_speed_on_torque_curve(q_n, w_n, k, speeds, a + b * speeds)
+    c2 = k * q_n / w_n**2
+    expected = (b + math.sqrt(b * b + 4 * c2 * a)) / (2 * c2)
+    assert w == pytest.approx(expected, rel=1e-10)
+    flat = bollard_speed_on_torque_curve(q_n, w_n, k, np.array([0.0, 200.0]), np.array([9170.0, 9170.0]))
+    assert flat == pytest.approx(w_n * math.sqrt(9170.0 / (k * q_n)), rel=1e-10)
+
+
+def test_a_bollard_speed_that_disagrees_with_the_torque_curve_is_warned_with_both_numbers():
+    """The main example's bollard speed (696 rpm) was derived with the motor at its rated 600 kW, but
+    its torque curve allows 9.17 kN*m up to 750 rpm: with the bollard torque 1.25 times the free-running
+    one (the example's own assumption) the propeller meets the curve at 750 sqrt(9.17 / (1.25 x 7.64))
+    = 734.9 rpm, 5.3 % above; the verdict carries it as a warning, and without the ratio the note gives
+    the ratio that the given speed implies (9.17 / (7.64 (696/750)^2) = 1.39)."""
+
+    from shaftcheck.pipeline import speed_grid
+
+    text = (examples_dir() / "polar_tug.yaml").read_text(encoding="utf-8")
+    old = "  torque_at_rated: 7.64 kN*m"
+    assert old in text
+    spec = load_spec_text(text.replace(old, "  bollard_torque_ratio: 1.25\n" + old), "v.yaml")
+    _, notes = speed_grid(spec, build_model(spec))
+    (warn,) = [n for n in notes if n.startswith("warning:")]
+    expected = 750.0 * math.sqrt(9.17 / (1.25 * 7.64))
+    assert f"{expected:.4g} rpm" in warn and "696 rpm" in warn and "-5.3 %" in warn
+    _, plain = speed_grid(load_spec(examples_dir() / "polar_tug.yaml"), build_model(spec))
+    assert not [n for n in plain if n.startswith("warning:")]
+    implied = 9.17 / (7.64 * (696.0 / 750.0) ** 2)
+    assert any(f"{implied:.3g} times its free-running torque" in n for n in plain)

@@ -8,8 +8,10 @@ from __future__ import annotations
 
 from shaftcheck.excitation.bending import BendingParameters, bending_tables, blade_moment, blade_moment_y
 from shaftcheck.excitation.loads import (
+    BOLLARD_SPEED_TOLERANCE,
     bending_for_spec,
     blade_force_for_spec,
+    bollard_speed_on_torque_curve,
     gear_ratio_total,
     h_ice_for_spec,
     milling_for_spec,
@@ -33,6 +35,7 @@ from shaftcheck.excitation.milling import (
 )
 
 __all__ = [
+    "BOLLARD_SPEED_TOLERANCE",
     "DEFAULT_DPHI",
     "BendingParameters",
     "IceTables",
@@ -44,6 +47,7 @@ __all__ = [
     "blade_ice_torque",
     "blade_moment",
     "blade_moment_y",
+    "bollard_speed_on_torque_curve",
     "excitation_order_spectrum",
     "gear_ratio_total",
     "h_ice_for_spec",

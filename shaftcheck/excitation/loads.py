@@ -13,6 +13,8 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
+import numpy as np
+
 from shaftcheck.errors import ModelError, RulesError
 from shaftcheck.excitation.bending import BendingParameters
 from shaftcheck.excitation.milling import MillingParameters, milling_parameters
@@ -66,6 +68,61 @@ def propeller_bollard_speed(spec: Spec) -> float | None:
     if op is None:
         return None
     return op / gear_ratio_total(spec) if spec.operation.reference == "prime_mover" else op
+
+
+# a given MCR bollard speed that differs from the torque curve's by more than this is warned of
+BOLLARD_SPEED_TOLERANCE = 0.01
+
+
+def bollard_speed_on_torque_curve(
+    torque_at_rated: float,
+    rated_speed: float,
+    torque_ratio: float,
+    curve_speed: np.ndarray,
+    curve_torque: np.ndarray,
+) -> float:
+    """Propeller speed of the MCR bollard condition [rad/s]: where the fixed-pitch propeller's bollard
+    torque meets the largest torque the prime mover can give, both on the propeller shaft.
+
+    ::
+
+        k_b Q_n (w / w_n)^2 = T_max(w)
+
+    with Q_n = ``torque_at_rated`` [N*m] the free-running torque at ``rated_speed`` w_n [rad/s], k_b =
+    ``torque_ratio`` [-] (bollard over free-running torque at the same speed, the propeller maker's
+    figure; the square law is the fixed-pitch propeller's at a constant advance ratio, J = 0 at bollard)
+    and T_max(w) the torque curve (``curve_speed`` [rad/s], ``curve_torque`` [N*m], linear between its
+    points and constant beyond them, referred to the propeller shaft). The left side grows as w^2 from
+    0 and the curve is positive, so the two meet; the root is found by bisection to 1e-12 relative.
+
+    References
+    ----------
+    FSICR 2017, KR Ch 1 605.6(3)-(4) and UR I3 Rev.2, KR Ch 2 305.6: the ice torque scan "for MCR bollard
+    condition"; Q_max takes "n = the rotational propeller speed at bollard condition". Reading the
+    bollard point at the prime mover's maximum output on its torque curve is shaftcheck's.
+    """
+    if not (torque_at_rated > 0 and rated_speed > 0 and torque_ratio > 0):
+        raise ValueError("torque_at_rated, rated_speed and torque_ratio must be > 0")
+    ws = np.asarray(curve_speed, dtype=float)
+    ts = np.asarray(curve_torque, dtype=float)
+
+    def excess(w: float) -> float:
+        return torque_ratio * torque_at_rated * (w / rated_speed) ** 2 - float(np.interp(w, ws, ts))
+
+    lo, hi = 0.0, rated_speed
+    while excess(hi) < 0.0:
+        hi *= 2.0
+        if hi > 1e3 * rated_speed:
+            raise ValueError("the bollard torque never reaches the torque curve")
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if excess(mid) < 0.0:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo <= 1e-12 * hi:
+            break
+    return 0.5 * (lo + hi)
 
 
 def h_ice_for_spec(spec: Spec, ruleset: RuleSet | str | None = None) -> float:

@@ -255,6 +255,14 @@ class Propeller(StrictModel):
     bollard_speed: Speed | None = Field(
         default=None, gt=0, description="propeller speed at MCR bollard (the rule's n for Q_max) [rpm]"
     )
+    bollard_torque_ratio: Number | None = Field(
+        default=None,
+        ge=1,
+        le=3,
+        description="fixed-pitch propeller: torque at bollard over the free-running torque at the same "
+        "speed (K_Q bollard / K_Q free running); gives the MCR bollard speed where that torque meets the "
+        "prime mover's torque curve",
+    )
     torque_at_rated: Torque | None = Field(
         default=None, gt=0, description="hydrodynamic propeller torque at rated speed, free running [N*m]"
     )

@@ -612,7 +612,7 @@ def evaluate(
         )
     for n in plan.notes:
         if not n.startswith("quick scan"):
-            notices.append(notice("plan", "info", n))
+            notices.append(notice("plan", "warning" if n.startswith("warning:") else "info", n))
     notices += _stall_notices(scan, rules)
     notices += _periodicity_notices(scan)
     if campbells is None:
