@@ -1136,7 +1136,51 @@ class DossierBuilder:
                     "on the inclination. " + applied,
                 )
             )
+        no_load = self._no_load_figure()
+        if no_load is not None:
+            items.append(no_load)
         self.section("excitation", None, figures=items)
+
+    def _no_load_figure(self) -> Fig | None:
+        """The rigid line's no-load kinematics (results ``no_load``) at the largest scanned inclination,
+        with every inclination's speed fluctuation in the caption; None without a Cardan joint."""
+        no_load = list(_g(self.doc, "no_load", default=[]) or [])
+        if not no_load:
+            return None
+        nl = no_load[-1]
+        names = list(nl.get("bodies", []))
+        ends = {int(b) for pair in nl.get("joint_bodies", []) for b in pair}
+        ends.add(int(_g(self.model, "propeller", "body", default=-1)))
+        shown = sorted(b for b in ends if 0 <= b < len(names))
+
+        def pct(value: float) -> str:  # round-off of a uniform speed (1e-16) is 0
+            return "0 %" if abs(value) < 1e-9 else f"{num(100 * value, 3)} %"
+
+        def fluctuation(entry: Mapping[str, Any]) -> str:
+            parts = [f"{names[b]} {pct(float(entry['fluctuation'][names[b]]))}" for b in shown]
+            return f"β0 = {num(entry.get('beta0_deg'), 3)}°: " + ", ".join(parts)
+
+        return self.n.figure(
+            job(
+                "no_load_figure",
+                nl.get("input_angle_deg", []),
+                names,
+                nl.get("body_speed", []),
+                nl.get("joints", []),
+                nl.get("spider_rate", []),
+                shown,
+                [math.degrees(float(b)) for b in nl.get("beta", [])],
+            ),
+            "No-load kinematics of the joints",
+            "The rigid line at no load, the prime mover at constant speed: each joint turns its output at "
+            "R = cos β / (1 − sin²β cos²θ) of its input speed (θ its input-yoke angle), so the shafts "
+            "between and after the joints run unevenly and the spiders swing; this is the excitation the "
+            "joints put into the line before load or elasticity act (the scan's steady state is the "
+            "elastic line's response to it). Drawn at the largest scanned inclination. Speed fluctuation "
+            "(max − min over a revolution, of the mean speed): "
+            + "; ".join(fluctuation(e) for e in no_load)
+            + ".",
+        )
 
     # ---- sweeps -------------------------------------------------------------------------------------
     def _joints_at(self, spring: str) -> list[str]:

@@ -377,6 +377,55 @@ def ice_bending_figure(
     return fig
 
 
+def no_load_figure(
+    angle_deg: Sequence[float],
+    bodies: Sequence[str],
+    body_speed: Sequence[Sequence[float]],
+    joints: Sequence[str],
+    spider_rate: Sequence[Sequence[Sequence[float]]],
+    shown: Sequence[int],
+    beta_deg: Sequence[float],
+) -> Figure:
+    """No-load kinematics of the rigid line over one revolution of the first joint's input yoke: the
+    speed of the bodies ``shown`` over their mean speed (left) and the spider rates of every joint over
+    the joint's input speed (right).
+
+    Parameters
+    ----------
+    angle_deg : input-yoke angle of the first joint from the plane of the shafts [deg]
+    bodies : body names; body_speed[i] the relative speed of body i [-] on that grid
+    joints : joint names; spider_rate[j][k] the spider rate k (arm in input yoke, arm in output yoke,
+        normal) of joint j over its input speed [-]
+    shown : indices of the bodies drawn (the joints' input and output bodies and the propeller)
+    beta_deg : the joints' inclinations [deg] (title)
+    """
+    fig = Figure(figsize=(FIG_WIDTH, 2.8), layout="constrained")
+    a1, a2 = fig.subplots(1, 2)
+    x = np.asarray(angle_deg, dtype=float)
+    speeds = np.asarray(body_speed, dtype=float)
+    for k, i in enumerate(shown):
+        a1.plot(x, speeds[i], lw=1.0, color=f"C{k % 10}", ls="-" if k % 2 == 0 else "--", label=bodies[i])
+    a1.set_xlabel("input-yoke angle of the first joint [deg]")
+    a1.set_ylabel("speed / mean speed [-]")
+    a1.set_title("shaft speeds", loc="left")
+    rates = np.asarray(spider_rate, dtype=float)
+    axes_names = ("arm 1", "arm 2", "normal")
+    for j, name in enumerate(joints):
+        for k in range(3):
+            a2.plot(x, rates[j, k], lw=0.9, color=f"C{(3 * j + k) % 10}", label=f"{name} {axes_names[k]}")
+    a2.set_xlabel("input-yoke angle of the first joint [deg]")
+    a2.set_ylabel("spider rate / input speed [-]")
+    a2.set_title("spider rates", loc="left")
+    for ax in (a1, a2):
+        if x.size:
+            ax.set_xlim(0.0, float(x[-1]))
+            ax.set_xticks(np.arange(0.0, float(x[-1]) + 1.0, 90.0))
+        _finish(ax, legend=False)
+    fig.suptitle("β = " + ", ".join(f"{b:g}°" for b in beta_deg), x=0.99, ha="right", fontsize=7)
+    _legend_below(fig, [a1, a2], ncol=4)
+    return fig
+
+
 # --------------------------------------------------------------------------------------------------
 # scan: speed sweeps, dangerous phase, inclination envelopes
 

@@ -294,6 +294,22 @@ def excitation_curves_section(plan: ScanPlan, blades: int) -> list[dict[str, Any
     return out
 
 
+def no_load_section(
+    line: ShaftLine, plan: ScanPlan, joint_betas: Sequence[Sequence[float]]
+) -> list[dict[str, Any]]:
+    """The rigid line's no-load kinematics (shaftcheck.model.noload) at every scanned inclination, on
+    a 2 deg grid of the first joint's input angle; [] for a line without a Cardan joint."""
+    from shaftcheck.model.noload import no_load_kinematics
+
+    out = []
+    for b, betas in enumerate(joint_betas):
+        kin = no_load_kinematics(line, list(betas), samples=181)
+        if kin is None:
+            return []
+        out.append({"beta0_deg": math.degrees(plan.betas[b]), **kin.to_dict()})
+    return out
+
+
 def scan_section(scan: ScanResult) -> dict[str, Any]:
     """The scan reduced for the dossier and the checks: envelopes over phases per [case][speed][beta],
     dangerous phases, the phase curves at each spring's worst speed, the steady vibratory amplitude,
@@ -440,6 +456,7 @@ def build_results(
         },
         "rule_loads": rule_loads_section(spec, plan, ev.shortcut, ev.n_ice),
         "excitation_curves": excitation_curves_section(plan, line.propeller.blades),
+        "no_load": no_load_section(line, plan, joint_betas),
         "scan": scan_section(scan),
     }
     if post is not None:
