@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Sequence
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from typing import Any
 
 import numpy as np
@@ -522,6 +522,9 @@ def post_analyses(
 
     * the worst-case time history of every spring (the grid point of its largest |torque|), with a
       consistency check: the recomputed peak equals the scan's to round-off (same code, same state);
+    * for a line with moving inclinations, the same worst points with every inclination held at its
+      beta0 (``fixed_inclination``: every spring's peak both ways, the moving inclination's range, the
+      held run's torque history of the worst components);
     * band amplitudes (0–150, 150–500, > 500 Hz) of every spring's torque at its worst point for each
       inclination;
     * dt-halving: the worst points rerun at dt/2, relative change of the peak torque and the
@@ -587,13 +590,22 @@ def post_analyses(
         for v in variants:
             want(("coupling", v, c, sp, b, p), (c, sp, b), plan.phases_deg[p], coupling_plans[v])
     computed = _histories(plan, inputs, requests)
+    # the worst points once more with every inclination held at its beta0 (the line without its
+    # inclination coordinates, on which the ice bending moment has nothing to act): what the
+    # bending-torsion coupling changes
+    held: list = []
+    if dyn:
+        held_line = replace(line, joints=tuple(replace(j, dynamic=False) for j in line.joints))
+        held_requests = [((c, sp, b), plan.phases_deg[p], None) for (c, sp, b, p), _ in worst]
+        held = _histories(plan, scan_inputs(held_line, plan), held_requests)
 
     def history(key: tuple):
         return computed[position[key]]
 
     histories = []
+    fixed_inclination = []
     consistency = 0.0
-    for (c, sp, b, p), springs in worst:
+    for k_worst, ((c, sp, b, p), springs) in enumerate(worst):
         h = history(("base", c, sp, b, p))
         for s in springs:
             scan_peak = float(peak[c, sp, b, p, s])
@@ -604,13 +616,16 @@ def post_analyses(
         sysa = inputs.system
         pb = int(sysa.load_i[1])
         mb = int(sysa.load_i[0])
+        point = {
+            "components": [names[s] for s in springs],
+            "case": plan.cases[c].case,
+            "speed_rpm": plan.speeds[sp].rpm,
+            "beta0_deg": math.degrees(plan.betas[b]),
+            "phase_deg": plan.phases_deg[p],
+        }
         histories.append(
             {
-                "components": [names[s] for s in springs],
-                "case": plan.cases[c].case,
-                "speed_rpm": plan.speeds[sp].rpm,
-                "beta0_deg": math.degrees(plan.betas[b]),
-                "phase_deg": plan.phases_deg[p],
+                **point,
                 "stalled": bool(h.stalled),
                 "t": h.t[idx].tolist(),
                 "spring_torque": {names[s]: h.spring_torque[idx, s].tolist() for s in range(len(names))},
@@ -624,6 +639,33 @@ def post_analyses(
                 "bending_moment": h.bending_moment[idx].tolist(),
             }
         )
+        if held:
+            hh = held[k_worst]
+            k_held = int(np.argmax(np.abs(hh.spring_torque[:, springs[0]])))
+            idx_h = _thin(hh.t.size, k_held)
+            fixed_inclination.append(
+                {
+                    **point,
+                    "peaks": {
+                        names[s]: {
+                            "moving": float(h.peak_abs[s]),
+                            "held": float(hh.peak_abs[s]),
+                            "change": float(hh.peak_abs[s]) / max(float(h.peak_abs[s]), 1.0) - 1.0,
+                        }
+                        for s in range(len(names))
+                    },
+                    "beta_range_deg": {
+                        scan.joint_names[j]: [
+                            float(np.degrees(h.q[:, line.beta_coordinate(j)].min())),
+                            float(np.degrees(h.q[:, line.beta_coordinate(j)].max())),
+                        ]
+                        for j in dyn
+                    },
+                    "t": hh.t[idx_h].tolist(),
+                    "spring_torque": {names[s]: hh.spring_torque[idx_h, s].tolist() for s in springs},
+                    "stalled": bool(hh.stalled),
+                }
+            )
     # band amplitudes at the worst point of each spring for each inclination
     bands: dict[str, list] = {name: [] for name in names}
     for s, c, sp, b, p in band_points:
@@ -675,6 +717,7 @@ def post_analyses(
     ok = scan.ok
     return {
         "histories": histories,
+        "fixed_inclination": fixed_inclination,
         "bands_hz": [[lo, hi if math.isfinite(hi) else None] for lo, hi in BANDS_HZ],
         "band_amplitudes": bands,
         "convergence": {

@@ -684,6 +684,30 @@ def propeller_angle_deg(t: Sequence[float], prop_speed_rpm: Sequence[float]) -> 
     return ang - ang[i0]
 
 
+def fixed_inclination_figure(pairs: Sequence[Mapping[str, Any]]) -> Figure:
+    """Torque of each worst point's component with the inclination moving (solid) and held at beta0
+    (dashed), one panel per worst point.
+
+    ``pairs``: entries with ``label``, ``t_moving`` [s], ``moving`` [N*m], ``t_held`` [s], ``held``
+    [N*m] (t = 0 at the first ice impact).
+    """
+    n = max(1, len(pairs))
+    fig = Figure(figsize=(FIG_WIDTH, 0.5 + 1.9 * n), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(n, 1, sharex=False, squeeze=False)[:, 0])
+    styles = (("moving", "C0", "-", "inclination moving"), ("held", "C3", "--", "held at β0"))
+    for ax, pr in zip(axes, pairs, strict=False):
+        for key, colour, ls, label in styles:
+            t = np.asarray(pr.get(f"t_{key}", []), dtype=float)
+            torque = np.asarray(pr.get(key, []), dtype=float) / 1e3
+            ax.plot(t, torque, lw=0.9, color=colour, ls=ls, label=label)
+        ax.set_title(str(pr.get("label", "")), loc="left", fontsize=7)
+        ax.set_ylabel("torque [kN·m]")
+        _finish(ax, legend=False)
+    axes[-1].set_xlabel("time from the first ice impact [s]")
+    _legend_below(fig, list(axes), ncol=2)
+    return fig
+
+
 def bending_moment_figure(histories: Sequence[Mapping[str, Any]]) -> Figure:
     """Ice bending moment on the moving inclination against the propeller angle since the first impact,
     one curve per worst-case history (each at its own inclination beta0, case and speed).
