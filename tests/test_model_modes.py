@@ -393,3 +393,33 @@ def test_modal_analysis_of_a_500_node_damped_chain_matches_the_closed_form():
     np.testing.assert_allclose(
         2 * np.pi * res.damped_frequencies_hz[1:][under[1:]], wd[1:][under[1:]], rtol=1e-6
     )
+
+
+def test_relative_damping_at_the_dominant_mode_keeps_each_springs_own_damping_ratio():
+    """damping.relative_damping_at: dominant_mode converts each spring's loss factor at the mode in
+    which it holds the largest share of the strain energy: the main example's cardan tube (dynamic
+    magnifier 60, eta = 1/60) gets c = eta k / omega_3 with omega_3 its own mode (290.5 Hz, where the
+    first-mode rule takes 33.8 Hz and damps that mode 8.6 times more); the mode it dominates then has
+    a damping ratio near eta / 2 = 1/120 plus what the other springs add."""
+    import math
+
+    from shaftcheck.model import build_model
+    from shaftcheck.model.modes import modal_analysis
+    from shaftcheck.resources import examples_dir
+    from shaftcheck.spec import load_spec_text
+
+    text = (examples_dir() / "polar_tug.yaml").read_text(encoding="utf-8")
+    dominant = text.replace("\noperation:", "\ndamping: {relative_damping_at: dominant_mode}\noperation:", 1)
+    first, dom = build_model(load_spec_text(text, "a.yaml")), build_model(load_spec_text(dominant, "b.yaml"))
+    m_first, m_dom = modal_analysis(first), modal_analysis(dom)
+    k = next(i for i, s in enumerate(dom.springs) if s.name == "cardan tube")
+    tube = dom.springs[k]
+    share = np.asarray(m_dom.energy_fraction)[k]
+    own = int(max(m_dom.elastic, key=lambda m: share[m]))
+    omega = 2 * math.pi * float(m_dom.natural_frequencies_hz[own])
+    assert m_dom.names[own] == "3" and omega / (2 * math.pi) == pytest.approx(290.5, abs=0.1)
+    assert tube.c == pytest.approx(tube.k / (60.0 * omega), rel=1e-9)
+    omega_1 = 2 * math.pi * float(m_first.natural_frequencies_hz[m_first.names.index("1")])
+    assert first.springs[k].c == pytest.approx(tube.k / (60.0 * omega_1), rel=1e-9)
+    assert m_first.damping_ratios[own] > 0.07 and 1 / 120 < m_dom.damping_ratios[own] < 0.02
+    assert any("largest share of the modal strain energy" in n for n in dom.notes)

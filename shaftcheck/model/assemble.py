@@ -28,6 +28,7 @@ Stage: model (knows the Spec object, no YAML, no rules).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -508,15 +509,18 @@ def _spring_from_chain(chain: list[_SpringRec], a: int, b: int, cs: list[float])
     )
 
 
-def _springs(w: _Walker, omega_ref: float | None) -> tuple[Spring, ...]:
+def _springs(w: _Walker, omega_ref: float | Sequence[float] | None) -> tuple[Spring, ...]:
+    """The line's springs, relative damping made viscous at ``omega_ref`` [rad/s]: one frequency for
+    every element, or one per line spring (its chain of elements)."""
     out = []
-    for chain, a, b in w.chains:
+    for k, (chain, a, b) in enumerate(w.chains):
+        omega = omega_ref[k] if isinstance(omega_ref, Sequence) else omega_ref
         cs = []
         for r in chain:
             if r.c is not None:
                 cs.append(r.c)
-            elif r.eta is not None and omega_ref is not None:
-                cs.append(dmp.viscous_from_loss_factor(r.eta, r.k, omega_ref))
+            elif r.eta is not None and omega is not None:
+                cs.append(dmp.viscous_from_loss_factor(r.eta, r.k, omega))
             else:
                 cs.append(0.0)
         out.append(_spring_from_chain(chain, a, b, cs))
@@ -559,6 +563,25 @@ def _find_body(bodies: tuple[Body, ...], name: str) -> int:
 def _reference_to_propeller(spec: Spec, value: float, prop_per_pm: float) -> float:
     """A speed of spec.operation (in its ``reference`` shaft) as a propeller speed [rad/s]."""
     return value * prop_per_pm if spec.operation.reference == "prime_mover" else value
+
+
+def dominant_mode_omegas(line: ShaftLine) -> list[float]:
+    """For every spring of ``line`` [rad/s]: the natural frequency of the elastic mode in which that
+    spring holds the largest fraction of the modal strain energy (``ModalResult.energy_fraction``; the
+    undamped line at its design inclinations, with the boundary condition the solver integrates).
+
+    A spring that dominates a mode is converted at that mode, so that its loss factor eta gives that
+    mode the damping ratio eta / 2 it has in the test that measured it, instead of eta omega / (2
+    omega_1) from a conversion at the first mode (docs/theory.md, §3.3)."""
+    from shaftcheck.model.modes import modal_analysis
+
+    modal = modal_analysis(line, None, None)
+    elastic = modal.elastic
+    if not elastic:
+        raise ModelError("relative damping needs a reference frequency, and the line has no elastic mode")
+    frac = np.asarray(modal.energy_fraction)[: len(line.springs)][:, elastic]
+    omegas = 2.0 * math.pi * np.asarray(modal.natural_frequencies_hz)[elastic]
+    return [float(omegas[int(np.argmax(frac[s]))]) for s in range(len(line.springs))]
 
 
 def _first_elastic_omega(M: np.ndarray, K: np.ndarray) -> float | None:
@@ -710,8 +733,20 @@ def build_model(spec: Spec) -> ShaftLine:
     pm_model = replace(pm_model, kp=kp, ki=ki)
 
     needs_ref = any(r_.eta is not None for chain, _, _ in w.chains for r_ in chain)
-    omega_ref: float | None = None
-    if needs_ref:
+    omega_ref: float | list[float] | None = None
+    if needs_ref and spec.damping.relative_damping_at == "dominant_mode":
+        omega_ref = dominant_mode_omegas(line0)
+        notes.append(
+            "relative damping (loss factor / psi / dynamic magnifier) converted to viscous at the natural "
+            "frequency of the mode in which each spring holds the largest share of the modal strain energy "
+            "(undamped model, design inclinations): "
+            + ", ".join(
+                f"{sp.name} {om / (2 * math.pi):.6g} Hz"
+                for sp, om in zip(line0.springs, omega_ref, strict=True)
+            )
+            + "; c = eta k / omega"
+        )
+    elif needs_ref:
         if spec.damping.reference_frequency is not None:
             omega_ref = 2.0 * math.pi * spec.damping.reference_frequency
             notes.append(
