@@ -36,7 +36,7 @@ from shaftcheck.scan.plan import (
 )
 from shaftcheck.scan.result import ScanResult
 from shaftcheck.scan.runner import ProgressFn, ScanInputs, run_units
-from shaftcheck.solver.run import SOLVER_VERSION, SolverSettings
+from shaftcheck.solver.run import SOLVER_VERSION, SolverSettings, body_states
 from shaftcheck.solver.system import IceInput
 from shaftcheck.spec.schema import Spec
 
@@ -496,6 +496,44 @@ def band_amplitudes(t: np.ndarray, torque: np.ndarray) -> list[float]:
     return out
 
 
+# response spectra: frequencies drawn and stored, up to this or the retained f_max, whichever is higher
+SPECTRUM_MIN_TOP_HZ = 600.0
+
+
+def amplitude_spectrum(t: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Single-sided amplitude spectrum of a uniformly sampled history: frequencies [Hz] and amplitudes
+    [unit of x], mean removed, Hann-windowed.
+
+    ::
+
+        X_k = sum_n w_n (x_n - mean(x)) exp(-2 pi i k n / N),   A_k = 2 |X_k| / sum_n w_n
+
+    with the Hann window w_n = 0.5 (1 - cos(2 pi n / N)): a sinusoid of amplitude A at a frequency
+    k / (N dt) reads A exactly at its bin, and the window keeps the leakage of the short, decaying ice
+    transient from spreading over the other bands (the price is a main lobe of 2 bins either side).
+    The resolution is 1 / (N dt), the length of the history."""
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    n = x.size
+    if n < 4:
+        return np.zeros(0), np.zeros(0)
+    dt = float(np.median(np.diff(t)))
+    w = 0.5 * (1.0 - np.cos(2.0 * math.pi * np.arange(n) / n))
+    spec = np.fft.rfft(w * (x - x.mean()))
+    amp = 2.0 * np.abs(spec) / w.sum()
+    amp[0] *= 0.5  # the mean was removed; bin 0 is what is left of it
+    return np.fft.rfftfreq(n, dt), amp
+
+
+def _band_maxima(freq: np.ndarray, amp: np.ndarray) -> list[float]:
+    """The largest spectral amplitude in each band of ``BANDS_HZ`` (0 where the band is empty)."""
+    out = []
+    for lo, hi in BANDS_HZ:
+        inside = (freq >= lo) & (freq < hi)
+        out.append(float(amp[inside].max()) if inside.any() else 0.0)
+    return out
+
+
 def _thin(n: int, keep: int) -> np.ndarray:
     """Indices of at most MAX_HISTORY_POINTS samples, always including ``keep`` (the peak)."""
     step = max(1, math.ceil(n / MAX_HISTORY_POINTS))
@@ -522,6 +560,9 @@ def post_analyses(
 
     * the worst-case time history of every spring (the grid point of its largest |torque|), with a
       consistency check: the recomputed peak equals the scan's to round-off (same code, same state);
+    * the response spectra of the worst components at their worst points (``spectra``: Hann-windowed
+      amplitude spectra of the torque and of the twist, :func:`amplitude_spectrum`, and the largest
+      amplitude in each band);
     * for a line with moving inclinations, the same worst points with every inclination held at its
       beta0 (``fixed_inclination``: every spring's peak both ways, the moving inclination's range, the
       held run's torque history of the worst components);
@@ -604,6 +645,8 @@ def post_analyses(
 
     histories = []
     fixed_inclination = []
+    spectra = []
+    top_hz = max(SPECTRUM_MIN_TOP_HZ, float(plan.f_max or 0.0))
     consistency = 0.0
     for k_worst, ((c, sp, b, p), springs) in enumerate(worst):
         h = history(("base", c, sp, b, p))
@@ -639,6 +682,23 @@ def post_analyses(
                 "bending_moment": h.bending_moment[idx].tolist(),
             }
         )
+        # response spectra of the worst components: torque and twist (angle between the spring's ends)
+        # (the unit's system: held inclinations at this grid point's beta0, as the history ran)
+        sysb = inputs.system.with_betas(np.array(plan.beta_values(b, len(line.joints)), dtype=float))
+        angles, _ = body_states(sysb, h.q, h.v)
+        entry: dict[str, Any] = {**point, "torque": {}, "twist": {}, "bands": {}}
+        for s in springs:
+            sp_ = line.springs[s]
+            freq, a_t = amplitude_spectrum(h.t, h.spring_torque[:, s])
+            _, a_w = amplitude_spectrum(h.t, angles[:, sp_.a] - angles[:, sp_.b])
+            keep = freq <= top_hz
+            entry["frequency_hz"] = freq[keep].tolist()
+            entry["torque"][names[s]] = a_t[keep].tolist()
+            entry["twist"][names[s]] = a_w[keep].tolist()
+            entry["bands"][names[s]] = {"torque": _band_maxima(freq, a_t), "twist": _band_maxima(freq, a_w)}
+        grid = entry.get("frequency_hz", [])
+        entry["resolution_hz"] = float(grid[1]) if len(grid) > 1 else 0.0
+        spectra.append(entry)
         if held:
             hh = held[k_worst]
             k_held = int(np.argmax(np.abs(hh.spring_torque[:, springs[0]])))
@@ -718,6 +778,7 @@ def post_analyses(
     return {
         "histories": histories,
         "fixed_inclination": fixed_inclination,
+        "spectra": spectra,
         "bands_hz": [[lo, hi if math.isfinite(hi) else None] for lo, hi in BANDS_HZ],
         "band_amplitudes": bands,
         "convergence": {

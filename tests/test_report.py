@@ -132,7 +132,7 @@ def test_pdf_opens_with_vessel_sections_verdict_and_page_count(doc, pdf_text):
     for _, title in SECTIONS:
         assert title in text, title
     assert doc["verdict"]["status"].upper() in text
-    # cover + contents + 14 sections, each starting a page, with 25 figures and 16 check cards: the main
+    # cover + contents + 14 sections, each starting a page, with 27 figures and 16 check cards: the main
     # example's dossier of this grid has 30-36 pages (33 when this test was written); 24-48 leaves room
     # for layout changes while still catching a lost section or a page per table row
     assert 24 <= len(pdf_text) <= 48
@@ -165,7 +165,7 @@ def test_pdf_has_every_figure_as_one_image_at_print_resolution(rendered):
                 images[names[name]] = (int(obj["/Width"]), int(obj["/Height"]))
         content = page.get_contents().get_data().decode("latin-1")
         drawn += [names[n] for n in re.findall(r"(/\w+)\s+Do\b", content) if n in names]
-    assert len(images) == 25 and sorted(drawn) == sorted(images)  # each drawn once
+    assert len(images) == 27 and sorted(drawn) == sorted(images)  # each drawn once
     width = round(PRINT_DPI * PRINT_WIDTH_MM / 25.4)
     assert all(abs(w - width) <= 1 and 0.1 * w < h < 1.5 * w for w, h in images.values()), images
 
@@ -203,6 +203,9 @@ def expected_figures(doc: dict[str, Any]) -> list[str]:
         titles += ["Moving against held inclination"]
     titles += ["Band amplitudes against inclination"]
     titles += [
+        f"Response spectra at the worst point of {', '.join(e['components'])}" for e in doc["post"]["spectra"]
+    ]
+    titles += [
         f"Torsional vibration stress of {c['component']}"
         for c in doc["checks"]
         if c.get("details", {}).get("per_speed")
@@ -218,7 +221,7 @@ def test_every_figure_is_in_the_html(doc, html):
     assert [int(n) for n, _ in captions] == list(range(1, len(titles) + 1))
     assert [t for _, t in captions] == titles
     # this document: 4 cases, 4 springs, 1 moving joint, 2 worst-case histories, 1 UR M68 shaft -> 21
-    assert len(titles) == 25
+    assert len(titles) == 27
 
 
 def test_html_is_self_contained(html):
@@ -543,17 +546,17 @@ def _inline_svgs(html: str) -> dict[str, str]:
 
 def test_figures_drawn_in_this_process_are_those_the_pool_drew(doc, html, first_drawer, figure_cache):
     # the dossier's figures were drawn by two worker processes (first render, into the figure cache), as
-    # SVG and PNG; one figure of every figure function (the dossier has 14) drawn again here, serially,
+    # SVG and PNG; one figure of every figure function (the dossier has 15) drawn again here, serially,
     # gives the same SVG and the same PNG byte for byte
-    assert first_drawer.stats["workers"] == 2 and first_drawer.stats["drawn"] == 25
+    assert first_drawer.stats["workers"] == 2 and first_drawer.stats["drawn"] == 27
     first = {}
     for f in _jobs(doc):
         first.setdefault(f.job.function, f)
     figs = list(first.values())
-    assert len(figs) == 14
+    assert len(figs) == 15
     serial = FigureDrawer(None, workers=1)
     drawn = serial.draw_formats([f.job for f in figs], ("svg", "png"))
-    assert serial.stats["drawn"] == 14 and serial.stats["workers"] == 0
+    assert serial.stats["drawn"] == 15 and serial.stats["workers"] == 0
     inline = _inline_svgs(html)
     assert [prefix_ids(d["svg"], f.key) for d, f in zip(drawn, figs, strict=True)] == [
         inline[f.key] for f in figs
@@ -627,12 +630,12 @@ def test_cached_render_redraws_nothing_and_gives_the_same_html(doc, html, figure
     monkeypatch.setattr(draw, "draw_job", no_drawing)
     drawer = FigureDrawer(figure_cache, workers=2)
     assert render_html(doc, EPOCH, drawer) == html
-    assert drawer.stats == {"figures": 25, "hits": 25, "drawn": 0, "workers": 0, "cache_errors": 0}
+    assert drawer.stats == {"figures": 27, "hits": 27, "drawn": 0, "workers": 0, "cache_errors": 0}
     # the PDF's PNGs are in the cache too
     drawer = FigureDrawer(figure_cache, workers=2)
     drawn = drawer.draw_formats([f.job for f in _jobs(doc)], ("svg", "png"))
     assert all(d["png"].startswith(b"\x89PNG") for d in drawn)
-    assert drawer.stats == {"figures": 25, "hits": 25, "drawn": 0, "workers": 0, "cache_errors": 0}
+    assert drawer.stats == {"figures": 27, "hits": 27, "drawn": 0, "workers": 0, "cache_errors": 0}
 
 
 def test_report_cli_takes_figures_from_the_cache_next_to_the_results(

@@ -157,6 +157,14 @@ def cell(text: Any, cls: str = "") -> dict[str, str]:
     return {"text": str(text), "cls": cls}
 
 
+def _spectrum_band_text(component: str, bands: Mapping[str, Any]) -> str:
+    """'cardan tube: torque 12.3, 0.45, 0.01 kN·m, twist 1.2, 0.03, 0.001 mrad' (largest spectral
+    amplitude per band, results post.spectra[].bands)."""
+    torque = ", ".join(knm(v) for v in bands.get("torque") or [])
+    twist = ", ".join(num(1e3 * float(v), 3) for v in bands.get("twist") or [])
+    return f"{component}: torque {torque} kN·m, twist {twist} mrad"
+
+
 def where_text(worst: Mapping[str, Any] | None, beta: bool = True) -> str:
     """'case 2, 507.2 rpm, β0 = 8°, φ0 = 131°' from a worst-point record (``beta``: print β0; a line
     without Cardan joints has none)."""
@@ -1541,7 +1549,30 @@ class DossierBuilder:
                 else "the line has no Cardan joint, so there is no inclination to plot them against."
             )
         fig = self.n.figure(job("band_amplitude_figure", bands, labels), title, caption)
-        self.section("bands", None, table=table, figure=fig, labels=labels, several=several)
+        spectra = self._spectra(labels)
+        self.section("bands", None, table=table, figure=fig, labels=labels, several=several, spectra=spectra)
+
+    def _spectra(self, labels: Sequence[str]) -> list[Fig]:
+        """One figure per worst point: the amplitude spectra of its components' torque and twist
+        (results ``post.spectra``), the bands shaded, their largest amplitudes in the caption."""
+        out = []
+        for e in list(_g(self.post, "spectra", default=[]) or []):
+            comps = [str(c) for c in e.get("components", [])]
+            if not comps or not e.get("frequency_hz"):
+                continue
+
+            peaks = "; ".join(_spectrum_band_text(c, (e.get("bands") or {}).get(c) or {}) for c in comps)
+            out.append(
+                self.n.figure(
+                    job("spectrum_figure", e, comps),
+                    f"Response spectra at the worst point of {', '.join(comps)}",
+                    f"At {self.where(e)}: amplitude spectrum (Hann window over the whole recomputed "
+                    f"history, mean removed, resolution {num(e.get('resolution_hz'), 3)} Hz) of the torque "
+                    "(top) and of the twist between the spring's ends (bottom), logarithmic axes; the bands "
+                    f"{', '.join(labels)} shaded. Largest amplitude per band: {peaks}.",
+                )
+            )
+        return out
 
     # ---- checks -------------------------------------------------------------------------------------
     def checks_section(self) -> None:

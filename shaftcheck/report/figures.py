@@ -708,6 +708,37 @@ def fixed_inclination_figure(pairs: Sequence[Mapping[str, Any]]) -> Figure:
     return fig
 
 
+def spectrum_figure(entry: Mapping[str, Any], components: Sequence[str]) -> Figure:
+    """Amplitude spectra of the torque (top) and twist (bottom) of ``components`` at one worst point,
+    logarithmic, with the bands of ``bands_hz`` shaded alternately.
+
+    ``entry``: an element of ``post.spectra`` with ``frequency_hz`` [Hz], ``torque[c]`` [N*m] and
+    ``twist[c]`` [rad] amplitudes per component.
+    """
+    f = np.asarray(entry.get("frequency_hz", []), dtype=float)
+    fig = Figure(figsize=(FIG_WIDTH, 3.6), layout="constrained")
+    a1, a2 = fig.subplots(2, 1, sharex=True)
+    for k, c in enumerate(components):
+        t = np.asarray((entry.get("torque") or {}).get(c, []), dtype=float) / 1e3
+        w = np.asarray((entry.get("twist") or {}).get(c, []), dtype=float) * 1e3
+        if t.size == f.size and f.size:
+            a1.semilogy(f[1:], np.maximum(t[1:], 1e-12), lw=0.8, color=f"C{k % 10}", label=c)
+        if w.size == f.size and f.size:
+            a2.semilogy(f[1:], np.maximum(w[1:], 1e-15), lw=0.8, color=f"C{k % 10}", label=c)
+    top = float(f[-1]) if f.size else 1.0
+    for ax in (a1, a2):
+        for i, (lo, hi) in enumerate(((0.0, 150.0), (150.0, 500.0), (500.0, top))):
+            if lo < top:
+                ax.axvspan(lo, min(hi, top), color="0.92" if i % 2 == 0 else "0.98", zorder=0)
+        ax.set_xlim(0.0, top)
+        _finish(ax, legend=False)
+    a1.set_ylabel("torque [kN·m]")
+    a2.set_ylabel("twist [mrad]")
+    a2.set_xlabel("frequency [Hz]")
+    _legend_below(fig, [a1], ncol=4)
+    return fig
+
+
 def bending_moment_figure(histories: Sequence[Mapping[str, Any]]) -> Figure:
     """Ice bending moment on the moving inclination against the propeller angle since the first impact,
     one curve per worst-case history (each at its own inclination beta0, case and speed).
