@@ -194,3 +194,29 @@ def test_json_numbers_carry_no_representation_noise(spec_file: Path) -> None:
 
     noisy = [m for m in re.findall(r"-?\d+\.\d+(?:e-?\d+)?", json.dumps(d)) if digits(m) > 12]
     assert noisy == []
+
+
+def test_spectrum_option_writes_every_springs_torque_spectrum(spec_file: Path, tmp_path: Path) -> None:
+    """simulate --spectrum: frequency_hz then one torque-amplitude column per spring, on the grid
+    1 / (N dt) of the history; the columns are amplitude_spectrum of the point's own torque histories
+    (the same point as simulate_point at 450 rpm), and a sinusoid's amplitude on that grid is exact
+    (tests/test_spectra.py)."""
+    import csv as csv_module
+
+    import numpy as np
+
+    from shaftcheck.pipeline import amplitude_spectrum
+
+    out = tmp_path / "spectrum.csv"
+    r = CliRunner().invoke(
+        app, ["simulate", str(spec_file), "--case", "1", "--speed", "450", "--spectrum", str(out), "--json"]
+    )
+    assert r.exit_code == 0, r.output
+    rows = list(csv_module.reader(out.open()))
+    point = point_450(spec_file)
+    assert rows[0] == ["frequency_hz"] + [f"{n}_torque_amplitude_Nm" for n in point.spring_names]
+    table = np.array(rows[1:], dtype=float)
+    freq, amp = amplitude_spectrum(point.t, point.spring_torque[:, 0])
+    assert table.shape == (freq.size, 1 + len(point.spring_names))
+    np.testing.assert_allclose(table[:, 0], freq, rtol=1e-5)
+    np.testing.assert_allclose(table[:, 1], amp, rtol=1e-5, atol=1e-6 * amp.max())

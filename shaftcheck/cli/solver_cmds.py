@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import typer
 
@@ -19,6 +20,22 @@ from shaftcheck.cli.common import (
     print_json,
     warn_if_large_inclination,
 )
+
+
+def spectrum_csv(t: Any, names: list[str], torque: Any) -> str:
+    """CSV of the single-sided amplitude spectrum [N*m] of every spring's torque history
+    (shaftcheck.pipeline.amplitude_spectrum): frequency_hz, then one column per spring."""
+    from shaftcheck.pipeline import amplitude_spectrum
+
+    cols = []
+    freq = None
+    for k in range(len(names)):
+        freq, amp = amplitude_spectrum(t, torque[:, k])
+        cols.append(amp)
+    lines = ["frequency_hz," + ",".join(f"{n}_torque_amplitude_Nm" for n in names)]
+    for j in range(0 if freq is None else freq.size):
+        lines.append(f"{freq[j]:.6g}," + ",".join(f"{c[j]:.6g}" for c in cols))
+    return "\n".join(lines) + "\n"
 
 
 @app.command()
@@ -39,6 +56,12 @@ def simulate(
     ),
     plot: Path | None = typer.Option(None, "--plot", help="write torque/speed/beta plot (.png, .svg, .pdf)"),
     csv: Path | None = typer.Option(None, "--csv", help="write the time histories as CSV"),
+    spectrum: Path | None = typer.Option(
+        None,
+        "--spectrum",
+        help="write the amplitude spectrum of every spring's torque as CSV (Hann window, mean removed; "
+        "the dossier's response spectra)",
+    ),
     save: Path | None = typer.Option(None, "--save", help="write the result as JSON (TransientResult)"),
     as_json: bool = typer.Option(False, "--json", help="machine-readable summary on stdout"),
 ) -> None:
@@ -86,6 +109,8 @@ def simulate(
         write_bytes(plot, buf.getvalue())
     if csv is not None:
         write_text(csv, result.to_csv())
+    if spectrum is not None:
+        write_text(spectrum, spectrum_csv(result.t, result.spring_names, result.spring_torque))
     if save is not None:
         result.save(save)
     if as_json:
