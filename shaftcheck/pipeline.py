@@ -471,9 +471,10 @@ def _histories(
 
 
 def band_amplitudes(t: np.ndarray, torque: np.ndarray) -> list[float]:
-    """Peak amplitude [N*m] of the torque in each band of ``BANDS_HZ``: zero-phase 4th-order Butterworth
-    band filters (scipy.signal.sosfiltfilt) on the uniformly sampled history, mean removed
-    (docs/dossier.md, section 10; the reference paper reports 0–150, 150–500 and > 500 Hz)."""
+    """Peak amplitude of a history (a torque [N*m], or a twist [rad]) in each band of ``BANDS_HZ``:
+    zero-phase 4th-order Butterworth band filters (scipy.signal.sosfiltfilt) on the uniformly sampled
+    history, mean removed (docs/dossier.md, section 10; the reference paper reports 0–150, 150–500 and
+    > 500 Hz)."""
     from scipy.signal import butter, sosfiltfilt
 
     dt = float(np.median(np.diff(t)))
@@ -534,6 +535,15 @@ def _band_maxima(freq: np.ndarray, amp: np.ndarray) -> list[float]:
     return out
 
 
+def _twists(inputs: ScanInputs, line: ShaftLine, plan: ScanPlan, b: int, h: Any) -> np.ndarray:
+    """Twist [rad] of every spring (angle of its a-end less its b-end) through history ``h`` of a grid
+    point at inclination ``b``, from the solver's kinematics of that grid point's system (its held
+    inclinations at beta0: with the design ones a Cardan output's angle would be another)."""
+    sysb = inputs.system.with_betas(np.array(plan.beta_values(b, len(line.joints)), dtype=float))
+    angles, _ = body_states(sysb, h.q, h.v)
+    return np.column_stack([angles[:, sp.a] - angles[:, sp.b] for sp in line.springs])
+
+
 def _thin(n: int, keep: int) -> np.ndarray:
     """Indices of at most MAX_HISTORY_POINTS samples, always including ``keep`` (the peak)."""
     step = max(1, math.ceil(n / MAX_HISTORY_POINTS))
@@ -566,8 +576,8 @@ def post_analyses(
     * for a line with moving inclinations, the same worst points with every inclination held at its
       beta0 (``fixed_inclination``: every spring's peak both ways, the moving inclination's range, the
       held run's torque history of the worst components);
-    * band amplitudes (0–150, 150–500, > 500 Hz) of every spring's torque at its worst point for each
-      inclination;
+    * band amplitudes (0–150, 150–500, > 500 Hz) of every spring's torque and twist at its worst point
+      for each inclination;
     * dt-halving: the worst points rerun at dt/2, relative change of the peak torque and the
       estimated discretisation error of the peak at the plan's dt (Richardson, see
       :func:`richardson_error`);
@@ -683,14 +693,11 @@ def post_analyses(
             }
         )
         # response spectra of the worst components: torque and twist (angle between the spring's ends)
-        # (the unit's system: held inclinations at this grid point's beta0, as the history ran)
-        sysb = inputs.system.with_betas(np.array(plan.beta_values(b, len(line.joints)), dtype=float))
-        angles, _ = body_states(sysb, h.q, h.v)
         entry: dict[str, Any] = {**point, "torque": {}, "twist": {}, "bands": {}}
+        twists = _twists(inputs, line, plan, b, h)
         for s in springs:
-            sp_ = line.springs[s]
             freq, a_t = amplitude_spectrum(h.t, h.spring_torque[:, s])
-            _, a_w = amplitude_spectrum(h.t, angles[:, sp_.a] - angles[:, sp_.b])
+            _, a_w = amplitude_spectrum(h.t, twists[:, s])
             keep = freq <= top_hz
             entry["frequency_hz"] = freq[keep].tolist()
             entry["torque"][names[s]] = a_t[keep].tolist()
@@ -737,6 +744,7 @@ def post_analyses(
                 "speed_rpm": plan.speeds[sp].rpm,
                 "phase_deg": plan.phases_deg[p],
                 "amplitudes": band_amplitudes(h.t, h.spring_torque[:, s]),
+                "twist_amplitudes": band_amplitudes(h.t, _twists(inputs, line, plan, b, h)[:, s]),
             }
         )
     checks: dict[str, Any] = {"dt_halving": [], "coupling": []}

@@ -132,7 +132,7 @@ def test_pdf_opens_with_vessel_sections_verdict_and_page_count(doc, pdf_text):
     for _, title in SECTIONS:
         assert title in text, title
     assert doc["verdict"]["status"].upper() in text
-    # cover + contents + 14 sections, each starting a page, with 27 figures and 16 check cards: the main
+    # cover + contents + 14 sections, each starting a page, with 28 figures and 16 check cards: the main
     # example's dossier of this grid has 30-36 pages (33 when this test was written); 24-48 leaves room
     # for layout changes while still catching a lost section or a page per table row
     assert 24 <= len(pdf_text) <= 48
@@ -165,7 +165,7 @@ def test_pdf_has_every_figure_as_one_image_at_print_resolution(rendered):
                 images[names[name]] = (int(obj["/Width"]), int(obj["/Height"]))
         content = page.get_contents().get_data().decode("latin-1")
         drawn += [names[n] for n in re.findall(r"(/\w+)\s+Do\b", content) if n in names]
-    assert len(images) == 27 and sorted(drawn) == sorted(images)  # each drawn once
+    assert len(images) == 28 and sorted(drawn) == sorted(images)  # each drawn once
     width = round(PRINT_DPI * PRINT_WIDTH_MM / 25.4)
     assert all(abs(w - width) <= 1 and 0.1 * w < h < 1.5 * w for w, h in images.values()), images
 
@@ -202,6 +202,8 @@ def expected_figures(doc: dict[str, Any]) -> list[str]:
     if doc["post"].get("fixed_inclination"):
         titles += ["Moving against held inclination"]
     titles += ["Band amplitudes against inclination"]
+    if any(e.get("twist_amplitudes") for rows in doc["post"]["band_amplitudes"].values() for e in rows):
+        titles += ["Twist band amplitudes against inclination"]
     titles += [
         f"Response spectra at the worst point of {', '.join(e['components'])}" for e in doc["post"]["spectra"]
     ]
@@ -221,7 +223,7 @@ def test_every_figure_is_in_the_html(doc, html):
     assert [int(n) for n, _ in captions] == list(range(1, len(titles) + 1))
     assert [t for _, t in captions] == titles
     # this document: 4 cases, 4 springs, 1 moving joint, 2 worst-case histories, 1 UR M68 shaft -> 21
-    assert len(titles) == 27
+    assert len(titles) == 28
 
 
 def test_html_is_self_contained(html):
@@ -548,7 +550,7 @@ def test_figures_drawn_in_this_process_are_those_the_pool_drew(doc, html, first_
     # the dossier's figures were drawn by two worker processes (first render, into the figure cache), as
     # SVG and PNG; one figure of every figure function (the dossier has 15) drawn again here, serially,
     # gives the same SVG and the same PNG byte for byte
-    assert first_drawer.stats["workers"] == 2 and first_drawer.stats["drawn"] == 27
+    assert first_drawer.stats["workers"] == 2 and first_drawer.stats["drawn"] == 28
     first = {}
     for f in _jobs(doc):
         first.setdefault(f.job.function, f)
@@ -630,12 +632,12 @@ def test_cached_render_redraws_nothing_and_gives_the_same_html(doc, html, figure
     monkeypatch.setattr(draw, "draw_job", no_drawing)
     drawer = FigureDrawer(figure_cache, workers=2)
     assert render_html(doc, EPOCH, drawer) == html
-    assert drawer.stats == {"figures": 27, "hits": 27, "drawn": 0, "workers": 0, "cache_errors": 0}
+    assert drawer.stats == {"figures": 28, "hits": 28, "drawn": 0, "workers": 0, "cache_errors": 0}
     # the PDF's PNGs are in the cache too
     drawer = FigureDrawer(figure_cache, workers=2)
     drawn = drawer.draw_formats([f.job for f in _jobs(doc)], ("svg", "png"))
     assert all(d["png"].startswith(b"\x89PNG") for d in drawn)
-    assert drawer.stats == {"figures": 27, "hits": 27, "drawn": 0, "workers": 0, "cache_errors": 0}
+    assert drawer.stats == {"figures": 28, "hits": 28, "drawn": 0, "workers": 0, "cache_errors": 0}
 
 
 def test_report_cli_takes_figures_from_the_cache_next_to_the_results(

@@ -60,3 +60,9 @@ def test_worst_point_spectra_of_the_main_example():
             assert len(bands) == len(BANDS_HZ)
             assert bands[0] == pytest.approx(float(torque[f < 150.0].max()), rel=1e-12)
             assert bands[0] > bands[1] > 0.0  # the ice response sits in the lowest band
+    # the band amplitudes of the twist: for these linear springs the 0-150 Hz band, dominated by the
+    # 34 Hz mode where |k + i omega c| = k (1 + 1e-4), is the torque band over k (filters are linear)
+    for name, rows in post["band_amplitudes"].items():
+        spring = next(sp for sp in line.springs if sp.name == name)
+        for r in rows:
+            assert r["twist_amplitudes"][0] * spring.k == pytest.approx(r["amplitudes"][0], rel=0.03), name

@@ -1549,8 +1549,49 @@ class DossierBuilder:
                 else "the line has no Cardan joint, so there is no inclination to plot them against."
             )
         fig = self.n.figure(job("band_amplitude_figure", bands, labels), title, caption)
+        twist_table, twist_fig = self._twist_bands(bands, labels, head, several)
         spectra = self._spectra(labels)
-        self.section("bands", None, table=table, figure=fig, labels=labels, several=several, spectra=spectra)
+        self.section(
+            "bands",
+            None,
+            table=table,
+            figure=fig,
+            labels=labels,
+            several=several,
+            spectra=spectra,
+            twist_table=twist_table,
+            twist_figure=twist_fig,
+        )
+
+    def _twist_bands(
+        self, bands: Mapping[str, Any], labels: Sequence[str], head: Sequence[str], several: bool
+    ) -> tuple[Table | None, Fig | None]:
+        """The band amplitudes of every spring's twist (angle between its ends) at the same worst points
+        (results ``post.band_amplitudes[].twist_amplitudes``); (None, None) when the results have none."""
+        if not any(e.get("twist_amplitudes") for entries in bands.values() for e in entries):
+            return None, None
+        rows = []
+        for name, entries in bands.items():
+            for e in sorted(entries, key=lambda r: float(r.get("beta0_deg", 0.0))):
+                point = {k: e.get(k) for k in ("case", "speed_rpm", "phase_deg")}
+                lead = [name, num(e.get("beta0_deg"), 3)] if several else [name]
+                amps = [num(1e3 * float(a), 3) for a in e.get("twist_amplitudes") or []]
+                rows.append([*lead, self.where(point), *amps])
+        table = self.n.table(
+            "Peak twist amplitude (the angle between each component's ends) per frequency band at the same "
+            "worst points, same filters; mrad.",
+            [*head, *labels],
+            rows,
+        )
+        title = (
+            "Twist band amplitudes against inclination" if several else "Twist band amplitudes per component"
+        )
+        fig = self.n.figure(
+            job("band_amplitude_figure", bands, labels, quantity="twist"),
+            title,
+            f"The twist band amplitudes of Table {table.number} (logarithmic axis).",
+        )
+        return table, fig
 
     def _spectra(self, labels: Sequence[str]) -> list[Fig]:
         """One figure per worst point: the amplitude spectra of its components' torque and twist

@@ -771,19 +771,27 @@ def bending_moment_figure(histories: Sequence[Mapping[str, Any]]) -> Figure:
 # band amplitudes
 
 
-def band_amplitude_figure(
-    bands: Mapping[str, Sequence[Mapping[str, Any]]], band_labels: Sequence[str]
-) -> Figure:
-    """Band amplitudes of every spring's torque against the inclination beta0.
+# what a band figure draws: the entry's key, the factor to the drawn unit, the unit, the floor [SI]
+BAND_QUANTITIES = {
+    "torque": ("amplitudes", 1e-3, "kN·m", 1e-3),
+    "twist": ("twist_amplitudes", 1e3, "mrad", 1e-12),
+}
 
-    ``bands[spring]`` is a list of {beta0_deg, amplitudes: [N*m per band]}; one panel per spring,
-    one line per band, logarithmic torque axis (the bands differ by orders of magnitude; amplitudes
-    below 1e-3 N*m are drawn at 1e-3 N*m). With a single inclination the figure is
-    :func:`band_bar_figure` instead.
+
+def band_amplitude_figure(
+    bands: Mapping[str, Sequence[Mapping[str, Any]]], band_labels: Sequence[str], quantity: str = "torque"
+) -> Figure:
+    """Band amplitudes of every spring's torque (or twist, ``quantity``) against the inclination beta0.
+
+    ``bands[spring]`` is a list of {beta0_deg, amplitudes: [N*m per band], twist_amplitudes: [rad per
+    band]}; one panel per spring, one line per band, logarithmic axis (the bands differ by orders of
+    magnitude; amplitudes below the floor of BAND_QUANTITIES are drawn at it). With a single
+    inclination the figure is :func:`band_bar_figure` instead.
     """
+    key, scale, unit, floor = BAND_QUANTITIES[quantity]
     betas = {round(float(r["beta0_deg"]), 9) for rows in bands.values() for r in rows}
     if len(betas) <= 1:
-        return band_bar_figure(bands, band_labels)
+        return band_bar_figure(bands, band_labels, quantity)
     names = [n for n, rows in bands.items() if rows]
     cols = 2 if len(names) > 1 else 1
     nrows = max(1, math.ceil(len(names) / cols))
@@ -793,12 +801,15 @@ def band_amplitude_figure(
         rows = sorted(bands[name], key=lambda r: float(r["beta0_deg"]))
         x = np.array([float(r["beta0_deg"]) for r in rows])
         for k, lab in enumerate(band_labels):
-            y = np.array([max(float(r["amplitudes"][k]), 1e-3) for r in rows]) / 1e3
+            y = (
+                np.array([max(float((r.get(key) or [0.0] * len(band_labels))[k]), floor) for r in rows])
+                * scale
+            )
             ax.plot(x, y, marker="o", ms=3, lw=1.0, color=f"C{k}", label=lab)
         ax.set_yscale("log")
         ax.set_title(name, loc="left")
         ax.set_xlabel("inclination β0 [deg]")
-        ax.set_ylabel("amplitude [kN·m]")
+        ax.set_ylabel(f"{quantity} amplitude [{unit}]")
         if x.size == 1:
             ax.set_xlim(float(x[0]) - 1.0, float(x[0]) + 1.0)
         _finish(ax, legend=False)
@@ -808,24 +819,28 @@ def band_amplitude_figure(
     return fig
 
 
-def band_bar_figure(bands: Mapping[str, Sequence[Mapping[str, Any]]], band_labels: Sequence[str]) -> Figure:
-    """Band amplitudes of every spring's torque as grouped bars (one inclination only).
+def band_bar_figure(
+    bands: Mapping[str, Sequence[Mapping[str, Any]]], band_labels: Sequence[str], quantity: str = "torque"
+) -> Figure:
+    """Band amplitudes of every spring's torque (or twist, ``quantity``) as grouped bars (one
+    inclination only).
 
-    One group per spring, one bar per band, logarithmic torque axis (amplitudes below 1e-3 N*m are
-    drawn at 1e-3 N*m).
+    One group per spring, one bar per band, logarithmic axis (amplitudes below the floor of
+    BAND_QUANTITIES are drawn at it).
     """
+    key, scale, unit, floor = BAND_QUANTITIES[quantity]
     names = [n for n, rows in bands.items() if rows]
     fig = Figure(figsize=(FIG_WIDTH, 2.8), layout="constrained")
     ax = fig.subplots()
     x = np.arange(len(names))
     width = 0.8 / max(len(band_labels), 1)
     for k, lab in enumerate(band_labels):
-        y = [max(float(bands[n][0]["amplitudes"][k]), 1e-3) / 1e3 for n in names]
+        y = [max(float((bands[n][0].get(key) or [0.0] * len(band_labels))[k]), floor) * scale for n in names]
         ax.bar(x + (k - (len(band_labels) - 1) / 2) * width, y, width=width, color=f"C{k}", label=lab)
     ax.set_yscale("log")
     ax.set_xticks(x)
     ax.set_xticklabels(names, fontsize=7)
-    ax.set_ylabel("amplitude [kN·m]")
+    ax.set_ylabel(f"{quantity} amplitude [{unit}]")
     ax.set_title("band amplitudes at each component's worst point", loc="left")
     _finish(ax, legend=False)
     _legend_below(fig, [ax])
