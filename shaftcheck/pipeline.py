@@ -653,6 +653,15 @@ def post_analyses(
     def history(key: tuple):
         return computed[position[key]]
 
+    # every spring's twist through a base history, computed once per history (the spectra and the
+    # twist bands of the springs that share a worst point read the same one)
+    twist_of: dict[tuple, np.ndarray] = {}
+
+    def twists(key: tuple) -> np.ndarray:
+        if key not in twist_of:
+            twist_of[key] = _twists(inputs, line, plan, key[3], history(key))
+        return twist_of[key]
+
     histories = []
     fixed_inclination = []
     spectra = []
@@ -694,10 +703,10 @@ def post_analyses(
         )
         # response spectra of the worst components: torque and twist (angle between the spring's ends)
         entry: dict[str, Any] = {**point, "torque": {}, "twist": {}, "bands": {}}
-        twists = _twists(inputs, line, plan, b, h)
+        tw = twists(("base", c, sp, b, p))
         for s in springs:
             freq, a_t = amplitude_spectrum(h.t, h.spring_torque[:, s])
-            _, a_w = amplitude_spectrum(h.t, twists[:, s])
+            _, a_w = amplitude_spectrum(h.t, tw[:, s])
             keep = freq <= top_hz
             entry["frequency_hz"] = freq[keep].tolist()
             entry["torque"][names[s]] = a_t[keep].tolist()
@@ -744,7 +753,7 @@ def post_analyses(
                 "speed_rpm": plan.speeds[sp].rpm,
                 "phase_deg": plan.phases_deg[p],
                 "amplitudes": band_amplitudes(h.t, h.spring_torque[:, s]),
-                "twist_amplitudes": band_amplitudes(h.t, _twists(inputs, line, plan, b, h)[:, s]),
+                "twist_amplitudes": band_amplitudes(h.t, twists(("base", c, sp, b, p))[:, s]),
             }
         )
     checks: dict[str, Any] = {"dt_halving": [], "coupling": []}
